@@ -147,9 +147,7 @@ class Biped:
             for side, frame_id in self.sole_frame_ids.items()
         }
 
-    def support_polygon(
-        self, q: ArrayLike, contacts: tuple[str, ...] = SIDES
-    ) -> SupportPolygon:
+    def support_polygon(self, q: ArrayLike, contacts: tuple[str, ...] = SIDES) -> SupportPolygon:
         """Support polygon of the soles in ``contacts`` at configuration ``q``."""
         for side in contacts:
             if side not in SIDES:
@@ -159,9 +157,7 @@ class Biped:
             [placements[side] for side in contacts], self.sole_length, self.sole_width
         )
 
-    def zmp(
-        self, q: ArrayLike, v: ArrayLike, a: ArrayLike, ground_height: float = 0.0
-    ) -> NDArray:
+    def zmp(self, q: ArrayLike, v: ArrayLike, a: ArrayLike, ground_height: float = 0.0) -> NDArray:
         """Multibody ZMP on the plane ``z = ground_height`` (see :mod:`zmpq.zmp`).
 
         Args:
@@ -231,7 +227,9 @@ def _reference_posture(model: pin.Model, description: RobotDescription) -> NDArr
         postures = model.referenceConfigurations
         if description.reference_posture not in postures:
             raise UnknownChoiceError(
-                "reference posture", description.reference_posture, list(postures.keys())
+                "reference posture",
+                description.reference_posture,
+                [item.key() for item in postures],
             )
         q = np.array(postures[description.reference_posture])
     for name, angle in description.posture_overrides.items():

@@ -191,18 +191,14 @@ def _require(raw: dict[str, Any], key: str, kind: type, source: Path) -> Any:
     if kind is float and isinstance(value, int) and not isinstance(value, bool):
         value = float(value)
     if not isinstance(value, kind):
-        raise RobotDescriptionError(
-            source, f"key {key!r} must be a {kind.__name__}, got {value!r}"
-        )
+        raise RobotDescriptionError(source, f"key {key!r} must be a {kind.__name__}, got {value!r}")
     return value
 
 
 def _positive(raw: dict[str, Any], key: str, source: Path) -> float:
     value = float(_require(raw, key, float, source))
     if not math.isfinite(value) or value <= 0.0:
-        raise RobotDescriptionError(
-            source, f"key {key!r} must be a positive number, got {value!r}"
-        )
+        raise RobotDescriptionError(source, f"key {key!r} must be a positive number, got {value!r}")
     return value
 
 
@@ -245,9 +241,7 @@ def _parse_soles(raw: dict[str, Any], source: Path) -> dict[str, SoleFrame]:
         entry = _require(sole, side, dict, source)
         translation = entry.get("translation", [0.0, 0.0, 0.0])
         if len(translation) != 3:
-            raise RobotDescriptionError(
-                source, f"sole.{side}.translation must have 3 numbers"
-            )
+            raise RobotDescriptionError(source, f"sole.{side}.translation must have 3 numbers")
         soles[side] = SoleFrame(
             frame=_require(entry, "frame", str, source),
             parent=entry.get("parent"),
@@ -259,9 +253,7 @@ def _parse_soles(raw: dict[str, Any], source: Path) -> dict[str, SoleFrame]:
 def _parse(raw: dict[str, Any], source: Path) -> RobotDescription:
     sole = _require(raw, "sole", dict, source)
     srdf = _parse_file(raw, "srdf", source) if "srdf" in raw else None
-    overrides = {
-        str(k): float(v) for k, v in raw.get("posture_overrides", {}).items()
-    }
+    overrides = {str(k): float(v) for k, v in raw.get("posture_overrides", {}).items()}
     return RobotDescription(
         name=_require(raw, "name", str, source),
         source=source,

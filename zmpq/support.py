@@ -20,7 +20,7 @@ inward unit normals of the edges.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -30,9 +30,11 @@ from zmpq.exceptions import InvalidInputError
 from zmpq.validation import matrix, positive, vector
 
 
-def sole_corners(
-    transform_sole_to_world: pin.SE3, length: float, width: float
-) -> NDArray:
+MIN_EDGE_LENGTH = 1e-12
+"""Hull vertices closer than this to the previous one are merged, in m."""
+
+
+def sole_corners(transform_sole_to_world: pin.SE3, length: float, width: float) -> NDArray:
     """Ground projection of the four corners of a sole rectangle.
 
     Args:
@@ -63,7 +65,8 @@ def sole_corners(
 def convex_hull(points: ArrayLike) -> NDArray:
     """Convex hull of 2D points, counter-clockwise, collinear points dropped.
 
-    Andrew's monotone chain.
+    Andrew's monotone chain; vertices closer than :data:`MIN_EDGE_LENGTH`
+    to their predecessor are dropped.
 
     Args:
         points: Array ``(n, 2)``, in m.
@@ -78,18 +81,21 @@ def convex_hull(points: ArrayLike) -> NDArray:
     def half(sequence: Iterable[tuple[float, float]]) -> list[tuple[float, float]]:
         chain: list[tuple[float, float]] = []
         for p in sequence:
-            while len(chain) >= 2 and _cross(chain[-2], chain[-1], p) <= 1e-15:
+            while len(chain) >= 2 and not _turns_left(chain[-2], chain[-1], p):
                 chain.pop()
             chain.append(p)
         return chain
 
     lower = half(sorted_pts)
     upper = half(reversed(sorted_pts))
-    return np.array(lower[:-1] + upper[:-1])
+    hull = np.array(lower[:-1] + upper[:-1])
+    gaps = np.linalg.norm(hull - np.roll(hull, 1, axis=0), axis=1)
+    return hull[gaps > MIN_EDGE_LENGTH] if len(hull) > 1 else hull
 
 
-def _cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+def _turns_left(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Whether o -> a -> b turns strictly counter-clockwise (exact float sign)."""
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]) > 0.0
 
 
 @dataclass(frozen=True)
@@ -101,6 +107,10 @@ class SupportPolygon:
     """
 
     vertices: NDArray
+    _edges: NDArray = field(init=False, repr=False, compare=False)
+    _lengths: NDArray = field(init=False, repr=False, compare=False)
+    _inward_normals: NDArray = field(init=False, repr=False, compare=False)
+    _offsets: NDArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.vertices.ndim != 2 or self.vertices.shape[0] < 3:
@@ -140,12 +150,12 @@ class SupportPolygon:
     @property
     def inward_normals(self) -> NDArray:
         """Unit inward normal of each edge ``i`` (from vertex i to i+1)."""
-        return self._inward_normals  # type: ignore[attr-defined, no-any-return]
+        return self._inward_normals
 
     @property
     def offsets(self) -> NDArray:
         """Edge offsets ``b`` such that the polygon is ``{p : N p >= b}``, in m."""
-        return self._offsets  # type: ignore[attr-defined, no-any-return]
+        return self._offsets
 
     @property
     def centroid(self) -> NDArray:
@@ -180,7 +190,7 @@ class SupportPolygon:
         Euclidean distance to the polygon).
         """
         p = vector("point", point, 2)
-        signed = self._inward_normals @ p - self._offsets  # type: ignore[attr-defined]
+        signed = self._inward_normals @ p - self._offsets
         inside = float(signed.min())
         if inside >= 0.0:
             return inside
@@ -192,7 +202,7 @@ class SupportPolygon:
 
     def _distance_outside(self, p: NDArray) -> float:
         rel = p - self.vertices
-        t = np.einsum("ij,ij->i", rel, self._edges) / self._lengths**2  # type: ignore[attr-defined]
+        t = np.einsum("ij,ij->i", rel, self._edges) / self._lengths**2
         t = np.clip(t, 0.0, 1.0)
-        nearest = self.vertices + t[:, None] * self._edges  # type: ignore[attr-defined]
+        nearest = self.vertices + t[:, None] * self._edges
         return float(np.sqrt(((p - nearest) ** 2).sum(axis=1).min()))

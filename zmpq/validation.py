@@ -64,9 +64,7 @@ def finite(name: str, value: float) -> float:
     return number
 
 
-def in_range(
-    name: str, value: float, low: float, high: float, *, closed_low: bool = True
-) -> float:
+def in_range(name: str, value: float, low: float, high: float, *, closed_low: bool = True) -> float:
     """Return ``value`` if ``low <= value <= high`` (``low < value`` if open).
 
     Raises:

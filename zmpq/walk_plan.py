@@ -78,7 +78,12 @@ class WalkPlan:
     def __post_init__(self) -> None:
         positive("dt", self.dt)
         ticks = len(self.time)
-        for name in ("com_position", "com_velocity", "com_acceleration", "zmp_reference"):
+        for name in (
+            "com_position",
+            "com_velocity",
+            "com_acceleration",
+            "zmp_reference",
+        ):
             if len(getattr(self, name)) != ticks:
                 raise InvalidInputError(name, getattr(self, name), f"must have {ticks} rows")
         unknown = set(np.unique(self.contact)) - set(CONTACT_PHASES)
@@ -150,7 +155,7 @@ class WalkPlan:
             left_yaw: Left sole yaw, in rad.
             right_yaw: Right sole yaw, in rad.
         """
-        ticks = int(round(positive("duration", duration) / positive("dt", dt)))
+        ticks = round(positive("duration", duration) / positive("dt", dt))
         com = np.tile(np.asarray(com_position, dtype=float), (ticks, 1))
         zeros = np.zeros((ticks, 3))
         return cls(

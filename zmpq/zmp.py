@@ -158,47 +158,41 @@ def multibody_zmp(
         InvalidInputError: Bad shapes, NaN, or a motion that needs a pulling
             contact (no ZMP exists then).
     """
-    q = vector("q", q, model.nq)
-    v = vector("v", v, model.nv)
-    a = vector("a", a, model.nv)
+    q, v, a = _state(model, q, v, a)
     dhg = pin.computeCentroidalMomentumTimeVariation(model, data, q, v, a)
     mass = data.mass[0]  # [kg]
-    com = data.com[0]  # [m]
-    force = dhg.linear - mass * model.gravity.linear  # [N]
-    moment = dhg.angular + np.cross(com, force)  # [N m] about the origin
-    if force[2] <= MIN_NORMAL_FORCE:
+    cx, cy, cz = data.com[0].tolist()  # [m]
+    gx, gy, gz = model.gravity.linear.tolist()  # [m/s^2]
+    dpx, dpy, dpz = dhg.linear.tolist()  # [N]
+    dlx, dly, _ = dhg.angular.tolist()  # [N m]
+    fx, fy, fz = dpx - mass * gx, dpy - mass * gy, dpz - mass * gz  # [N]
+    nx = dlx + cy * fz - cz * fy  # [N m] about the world origin
+    ny = dly + cz * fx - cx * fz  # [N m]
+    if not fz > MIN_NORMAL_FORCE:
+        if not math.isfinite(fz):
+            _check_finite(q, v, a)
         raise InvalidInputError("a", a, "needs a non-positive vertical contact force")
     h = float(ground_height)
-    fz = force[2]
-    return np.array(
-        [(h * force[0] - moment[1]) / fz, (h * force[1] + moment[0]) / fz]
-    )
+    zmp = np.array([(h * fx - ny) / fz, (h * fy + nx) / fz])
+    if not math.isfinite(zmp[0] + zmp[1]):
+        _check_finite(q, v, a)
+    return zmp
 
 
-def base_wrench_zmp(
-    model: pin.Model,
-    data: pin.Data,
-    q: ArrayLike,
-    v: ArrayLike,
-    a: ArrayLike,
-    ground_height: float = 0.0,
-) -> NDArray:
-    """ZMP from the base wrench that inverse dynamics (RNEA) asks for.
+def _state(
+    model: pin.Model, q: ArrayLike, v: ArrayLike, a: ArrayLike
+) -> tuple[NDArray, NDArray, NDArray]:
+    """Check the shapes of (q, v, a); finiteness is checked on the result."""
+    arrays = []
+    for name, value, size in (("q", q, model.nq), ("v", v, model.nv), ("a", a, model.nv)):
+        array = np.asarray(value, dtype=np.float64)
+        if array.shape != (size,):
+            raise InvalidInputError(name, value, f"must have shape ({size},)")
+        arrays.append(array)
+    return arrays[0], arrays[1], arrays[2]
 
-    The first six entries of ``rnea(q, v, a)`` are the wrench that an external
-    agent must apply to the free-flyer base, in the base frame. Expressed in
-    the world frame it is the total contact wrench, so its CoP is the ZMP: an
-    independent route to :func:`multibody_zmp`, used as a cross-check.
 
-    Returns:
-        ``[x, y]`` of the ZMP, in m.
-    """
-    q = vector("q", q, model.nq)
-    v = vector("v", v, model.nv)
-    a = vector("a", a, model.nv)
-    tau = pin.rnea(model, data, q, v, a)
-    wrench = data.oMi[1].act(pin.Force(tau[:6]))
-    total = np.concatenate([wrench.linear, wrench.angular])
-    if not math.isfinite(total.sum()):
-        raise InvalidInputError("q", q, "gives a non-finite base wrench")
-    return center_of_pressure(total, ground_height)
+def _check_finite(q: NDArray, v: NDArray, a: NDArray) -> None:
+    """Raise on the first of (q, v, a) that holds NaN or infinite values."""
+    for name, value in (("q", q), ("v", v), ("a", a)):
+        vector(name, value, value.shape[0])

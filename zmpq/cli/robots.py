@@ -16,7 +16,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def robot_table() -> str:
     """A plain-text table of the bundled robots and their key numbers."""
-    header = f"{'robot':<10} {'nq':>3} {'nv':>3} {'mass kg':>8} {'CoM z m':>8} {'sole m':>13} {'mu':>4}  description"
+    header = (
+        f"{'robot':<10} {'nq':>3} {'nv':>3} {'mass kg':>8} {'CoM z m':>8} "
+        f"{'sole m':>13} {'mu':>4}  description"
+    )
     rows = [header, "-" * len(header)]
     for name in known_robots():
         biped = Biped.load(name)
