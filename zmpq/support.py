@@ -29,7 +29,6 @@ from numpy.typing import ArrayLike, NDArray
 from zmpq.exceptions import InvalidInputError
 from zmpq.validation import matrix, positive, vector
 
-
 MIN_EDGE_LENGTH = 1e-12
 """Hull vertices closer than this to the previous one are merged, in m."""
 
