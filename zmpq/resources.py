@@ -85,10 +85,5 @@ def resolve_package_uri(uri: str) -> Path:
 
 
 def bundled_robots_dir() -> Path:
-    """Directory of the robot TOML files shipped with zmpq."""
-    source_tree = Path(__file__).resolve().parent.parent / "robots"
-    if source_tree.is_dir():
-        return source_tree
-    from importlib.resources import files
-
-    return Path(str(files("zmpq.robots_data")))
+    """Directory of the robot TOML files shipped with zmpq (``robots/``)."""
+    return Path(__file__).resolve().parent / "robots"
