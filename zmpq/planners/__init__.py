@@ -1,0 +1,1 @@
+"""Walk planners: footsteps and a ZMP reference in, a :class:`~zmpq.walk_plan.WalkPlan` out."""
