@@ -9,6 +9,7 @@ from zmpq.biped import Biped
 from zmpq.exceptions import InvalidParameterError, UnknownChoiceError
 from zmpq.footsteps import WalkParameters
 from zmpq.pattern import plan_walk, robot_footsteps
+from zmpq.planners.placo_planner import PlacoPlanner
 from zmpq.planners.preview_planner import PreviewPlanner
 from zmpq.walk_plan import WalkPlan
 from zmpq.zmp import GRAVITY
@@ -100,3 +101,64 @@ def test_unknown_planner_is_rejected(talos: Biped) -> None:
 def test_non_positive_parameters_are_rejected(talos: Biped, name: str, value: float) -> None:
     with pytest.raises(InvalidParameterError, match=f"`{name}` must be a finite number > 0"):
         plan_walk(talos, steps=2, **{name: value})
+
+
+@pytest.fixture(scope="module")
+def placo_planner(talos: Biped) -> PlacoPlanner:
+    return PlacoPlanner(talos)
+
+
+@pytest.fixture(scope="module")
+def both_plans(talos: Biped, placo_planner: PlacoPlanner) -> tuple[WalkPlan, WalkPlan, object]:
+    footsteps = robot_footsteps(talos, WalkParameters(steps=6, step_yaw=0.05))
+    com = talos.com(talos.reference_configuration())
+    preview = PreviewPlanner().plan(footsteps, com, 0.005)
+    placo_plan = placo_planner.plan(footsteps, com, 0.005)
+    return preview, placo_plan, footsteps
+
+
+def test_placo_plans_on_the_same_footsteps_and_timeline(both_plans: tuple) -> None:
+    preview, placo_plan, _ = both_plans
+    assert len(placo_plan) == len(preview)
+    np.testing.assert_array_equal(placo_plan.contact, preview.contact)
+    for side in ("left", "right"):
+        np.testing.assert_allclose(placo_plan.foot(side).position, preview.foot(side).position)
+
+
+def test_placo_and_preview_com_agree(both_plans: tuple) -> None:
+    """Two planners of the same pendulum on the same steps: CoM within 2.5 cm."""
+    preview, placo_plan, _ = both_plans
+    difference = np.linalg.norm(placo_plan.com_position - preview.com_position, axis=1)
+    assert difference.max() < 0.025
+    singles = [(s, e) for phase, s, e in _segments(preview.contact) if phase != "double"]
+    for start, end in singles:
+        middle = (start + end) // 2
+        error = np.linalg.norm(placo_plan.zmp_planned[middle] - preview.zmp_reference[middle])
+        assert error < 1e-3
+
+
+def test_placo_zmp_respects_the_margin_at_its_knots(
+    both_plans: tuple, placo_planner: PlacoPlanner
+) -> None:
+    _, placo_plan, footsteps = both_plans
+    reference = zmp_reference(footsteps, 0.005, placo_planner.margin)
+    stride = round(placo_planner.timestep / 0.005)
+    for tick in range(stride, len(placo_plan), stride):
+        polygon = reference.support_polygon(tick - 1)
+        assert polygon.margin(placo_plan.zmp_planned[tick]) >= placo_planner.margin - 1e-6
+
+
+def test_placo_walk_ends_still_over_the_feet(both_plans: tuple) -> None:
+    _, placo_plan, footsteps = both_plans
+    final = footsteps.final
+    middle = 0.5 * (final["left"].position[:2] + final["right"].position[:2])
+    np.testing.assert_allclose(placo_plan.com_position[-1, :2], middle, atol=1e-4)
+    assert np.abs(placo_plan.com_velocity[-1]).max() < 1e-4
+
+
+def test_placo_rejects_durations_off_its_timestep(
+    talos: Biped, placo_planner: PlacoPlanner
+) -> None:
+    footsteps = robot_footsteps(talos, WalkParameters(steps=2, single_support_duration=0.63))
+    with pytest.raises(InvalidParameterError, match="multiple of PlaCo's timestep 0.05 s"):
+        placo_planner.plan(footsteps, talos.com(talos.reference_configuration()), 0.005)

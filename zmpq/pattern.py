@@ -5,6 +5,7 @@ from __future__ import annotations
 from zmpq.biped import Biped
 from zmpq.exceptions import UnknownChoiceError
 from zmpq.footsteps import Footstep, FootstepPlan, WalkParameters, plan_footsteps
+from zmpq.planners.placo_planner import PlacoPlanner
 from zmpq.planners.planner import WalkPlanner
 from zmpq.planners.preview_planner import PreviewPlanner
 from zmpq.preview import DEFAULT_HORIZON
@@ -12,7 +13,7 @@ from zmpq.swing import DEFAULT_APEX_HEIGHT
 from zmpq.walk_plan import WalkPlan
 from zmpq.zmp_reference import DEFAULT_MARGIN
 
-PLANNERS = ("preview",)
+PLANNERS = ("placo", "preview")
 """Names accepted by ``plan_walk(planner=...)``."""
 
 
@@ -48,6 +49,10 @@ def make_planner(
             horizon=horizon,
             margin=zmp_margin,
             apex_height=apex_height,
+        )
+    if planner == "placo":
+        return PlacoPlanner(
+            biped, com_height=com_height, margin=zmp_margin, apex_height=apex_height
         )
     raise UnknownChoiceError("planner", planner, PLANNERS)
 

@@ -211,10 +211,9 @@ def preview_trajectory(
 ) -> PreviewResult:
     """Run the preview controller over a whole ZMP reference, vectorised.
 
-    The reference is held at its last value beyond its end. The closed loop
-    is a linear time-invariant system driven by the reference; it is run in
-    its modal coordinates with one first-order filter per mode, and the
-    preview sum is a convolution.
+    The reference is held at its last value beyond its end. The preview sum
+    is a convolution; the closed loop, a linear time-invariant system driven
+    by the reference, is run block by block (see :func:`simulate_linear`).
 
     Args:
         gains: Preview gains.
@@ -231,18 +230,57 @@ def preview_trajectory(
     feedforward = _preview_sum(gains, reference)
     closed_loop, input_matrix = _closed_loop(gains)
     drive = np.stack([reference, feedforward], axis=1)  # (N, 2 inputs, 2 axes)
-    eigenvalues, modes = np.linalg.eig(closed_loop)
-    to_modes = np.linalg.inv(modes)
-    forcing = (to_modes @ input_matrix) @ drive
-    start = to_modes @ np.vstack([np.zeros((1, 2)), x0])
-    modal = np.empty(forcing.shape, dtype=complex)
-    modal[0] = start
-    for m, eigenvalue in enumerate(eigenvalues):
-        zi = (eigenvalue * start[m])[None, :]
-        out, _ = scipy.signal.lfilter([1.0], [1.0, -eigenvalue], forcing[:-1, m], 0, zi)
-        modal[1:, m] = out
-    states = (modes @ modal).real
+    forcing = np.einsum("ij,kja->kia", input_matrix, drive, optimize=True)
+    states = simulate_linear(closed_loop, np.vstack([np.zeros((1, 2)), x0]), forcing)
     return _result(gains, reference, states, feedforward)
+
+
+def simulate_linear(
+    transition: NDArray, initial: NDArray, forcing: NDArray, block: int = 24
+) -> NDArray:
+    r"""Simulate the linear system :math:`z_{k+1} = M z_k + g_k` without a per-tick loop.
+
+    It returns the states :math:`z_0` to :math:`z_{N-1}`. The ticks are cut in blocks of
+    length :math:`L`; inside a block
+    :math:`z_{bL+j} = M^j z_{bL} + \sum_{i<j} M^{j-1-i} g_{bL+i}`, the second
+    term for every block at once as one product with the block Toeplitz
+    matrix of the powers of :math:`M`; only the block starts are carried in a
+    loop (:math:`N / L` steps). No eigendecomposition is involved, so a
+    nearly defective :math:`M` (the cart-table closed loop has a double pole)
+    costs no accuracy.
+
+    Args:
+        transition: ``(n, n)`` matrix :math:`M`.
+        initial: ``(n, m)`` initial states (``m`` independent columns).
+        forcing: ``(N, n, m)`` inputs :math:`g_k`.
+        block: Block length :math:`L`.
+
+    Returns:
+        ``(N, n, m)`` states.
+    """
+    ticks, size, columns = forcing.shape
+    blocks = -(-ticks // block)
+    padded = np.zeros((blocks * block, size, columns))
+    padded[:ticks] = forcing
+    powers = np.empty((block + 1, size, size))
+    powers[0] = np.eye(size)
+    for j in range(block):
+        powers[j + 1] = transition @ powers[j]
+    lags = np.arange(block)[:, None] - np.arange(block)[None, :] - 1
+    valid = lags >= 0
+    lagged = powers[np.clip(lags, 0, block)].transpose(0, 2, 1, 3)  # [j, a, i, c]
+    toeplitz = np.where(valid[:, None, :, None], lagged, 0.0).reshape(block * size, -1)
+    grouped = padded.reshape(blocks, block * size, columns)
+    free = (toeplitz @ grouped).reshape(blocks, block, size, columns)
+    ends = np.concatenate(powers[block - 1 :: -1], axis=1) @ grouped  # (blocks, n, m)
+    starts = np.empty((blocks, size, columns))
+    starts[0] = initial
+    for b in range(1, blocks):
+        starts[b] = powers[block] @ starts[b - 1] + ends[b - 1]
+    stacked = powers[:block].reshape(block * size, size)
+    from_starts = np.tensordot(starts, stacked, axes=([1], [1]))  # (blocks, m, L n)
+    states = from_starts.transpose(0, 2, 1).reshape(blocks, block, size, columns) + free
+    return states.reshape(blocks * block, size, columns)[:ticks]
 
 
 def _initial_state(reference: NDArray, initial_state: ArrayLike | None) -> NDArray:
@@ -283,9 +321,9 @@ def _result(
     gains: PreviewGains, reference: NDArray, states: NDArray, feedforward: NDArray
 ) -> PreviewResult:
     com = states[:, 1:]
-    zmp = gains.C @ com
+    zmp = np.tensordot(com, gains.C, axes=([1], [0]))
     error_sums = states[:, 0] + zmp - reference
-    jerk = -gains.integral * error_sums - gains.state @ com
+    jerk = -gains.integral * error_sums - np.tensordot(com, gains.state, axes=([1], [0]))
     return PreviewResult(com=com, jerk=jerk - feedforward, zmp=zmp)
 
 

@@ -72,27 +72,52 @@ def swing_foot(
             time outside ``(0, 1)``.
     """
     duration = positive("duration", duration)
-    apex_height = positive("apex_height", apex_height)
+    times = np.asarray(times, dtype=float)
+    count = len(times)
+    return _swing_samples(
+        np.tile(start.position, (count, 1)),
+        np.tile(landing.position - start.position, (count, 1)),
+        np.full(count, start.yaw),
+        np.full(count, math.remainder(landing.yaw - start.yaw, 2.0 * math.pi)),
+        times,
+        np.full(count, duration),
+        _check_apex(apex_height, apex_time),
+    )
+
+
+def _check_apex(apex_height: float, apex_time: float) -> tuple[float, float]:
+    height = positive("apex_height", apex_height)
     if not (math.isfinite(apex_time) and 0.0 < apex_time < 1.0):
         raise InvalidParameterError("apex_time", apex_time, "in (0, 1) (a fraction of the swing)")
-    tau = np.asarray(times, dtype=float) / duration
+    return height, float(apex_time)
+
+
+def _swing_samples(
+    start: NDArray,
+    delta: NDArray,
+    start_yaw: NDArray,
+    turn: NDArray,
+    times: NDArray,
+    durations: NDArray,
+    apex: tuple[float, float],
+) -> FootTrajectory:
+    """Swing samples, one row per tick: each row has its own start, step and duration."""
+    tau = times / durations
     s, ds, dds = minimum_jerk(tau)
-    delta = landing.position - start.position
-    position = start.position + s[:, None] * delta
-    velocity = (ds / duration)[:, None] * delta
-    acceleration = (dds / duration**2)[:, None] * delta
-    height, rate, curvature = _height(tau, duration, apex_height, apex_time)
+    position = start + s[:, None] * delta
+    velocity = (ds / durations)[:, None] * delta
+    acceleration = (dds / durations**2)[:, None] * delta
+    height, rate, curvature = _height(tau, durations, *apex)
     position[:, 2] += height
     velocity[:, 2] += rate
     acceleration[:, 2] += curvature
-    turn = math.remainder(landing.yaw - start.yaw, 2.0 * math.pi)
     return FootTrajectory(
-        position, velocity, acceleration, start.yaw + s * turn, ds / duration * turn
+        position, velocity, acceleration, start_yaw + s * turn, ds / durations * turn
     )
 
 
 def _height(
-    tau: NDArray, duration: float, apex_height: float, apex_time: float
+    tau: NDArray, duration: NDArray, apex_height: float, apex_time: float
 ) -> tuple[NDArray, NDArray, NDArray]:
     rising = tau <= apex_time
     up = minimum_jerk(tau / apex_time)
@@ -113,43 +138,50 @@ def foot_trajectories(
     """Both feet over a whole footstep plan, sampled at ``dt`` (s).
 
     A foot stays on its footstep except during the single-support phases in
-    which it swings (see :func:`swing_foot`).
+    which it swings (see :func:`swing_foot`); a swing lasts its phase's
+    ticks, so the foot lands on the first tick of the next phase.
     """
+    apex = _check_apex(apex_height, apex_time)
     ticks = plan.phase_ticks(dt)
-    return {
-        side: _concatenate(
-            [
-                _phase_foot(plan, index, side, ticks, dt, apex_height, apex_time)
-                for index in range(len(plan.phases))
-            ]
-        )
-        for side in ("left", "right")
-    }
+    return {side: _side_trajectory(plan, side, ticks, dt, apex) for side in ("left", "right")}
 
 
-def _phase_foot(
-    plan: FootstepPlan,
-    index: int,
-    side: str,
-    ticks: NDArray,
-    dt: float,
-    apex_height: float,
-    apex_time: float,
+def _side_trajectory(
+    plan: FootstepPlan, side: str, ticks: NDArray, dt: float, apex: tuple[float, float]
 ) -> FootTrajectory:
-    phase = plan.phases[index]
-    count = int(ticks[index + 1] - ticks[index])
-    footstep = phase.foot(side)
-    if phase.swing_side != side or phase.landing is None:
-        return FootTrajectory.still(footstep.position, footstep.yaw, count)
-    times = np.arange(count) * dt
-    return swing_foot(footstep, phase.landing, count * dt, times, apex_height, apex_time)
-
-
-def _concatenate(parts: list[FootTrajectory]) -> FootTrajectory:
-    return FootTrajectory(
-        position=np.concatenate([p.position for p in parts]),
-        velocity=np.concatenate([p.velocity for p in parts]),
-        acceleration=np.concatenate([p.acceleration for p in parts]),
-        yaw=np.concatenate([p.yaw for p in parts]),
-        yaw_rate=np.concatenate([p.yaw_rate for p in parts]),
+    counts = np.diff(ticks)
+    lifts = [phase.foot(side) for phase in plan.phases]
+    position = np.repeat([step.position for step in lifts], counts, axis=0)
+    yaw = np.repeat([step.yaw for step in lifts], counts)
+    still = FootTrajectory(
+        position, np.zeros_like(position), np.zeros_like(position), yaw, np.zeros_like(yaw)
     )
+    swings = [i for i, phase in enumerate(plan.phases) if phase.swing_side == side]
+    if not swings:
+        return still
+    lengths = counts[swings]
+    where = np.concatenate([np.arange(ticks[i], ticks[i + 1]) for i in swings])
+    landings = [plan.phases[i].landing or lifts[i] for i in swings]
+    starts = [lifts[i] for i in swings]
+    swing = _swing_samples(
+        np.repeat([a.position for a in starts], lengths, axis=0),
+        np.repeat(
+            [b.position - a.position for a, b in zip(starts, landings, strict=True)],
+            lengths,
+            axis=0,
+        ),
+        np.repeat([a.yaw for a in starts], lengths),
+        np.repeat(
+            [
+                math.remainder(b.yaw - a.yaw, 2.0 * math.pi)
+                for a, b in zip(starts, landings, strict=True)
+            ],
+            lengths,
+        ),
+        (where - np.repeat(ticks[swings], lengths)) * dt,
+        np.repeat(lengths * dt, lengths),
+        apex,
+    )
+    for name in ("position", "velocity", "acceleration", "yaw", "yaw_rate"):
+        getattr(still, name)[where] = getattr(swing, name)
+    return still

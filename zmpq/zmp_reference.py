@@ -107,13 +107,13 @@ def zmp_reference(
     margin = _check_margin(margin, plan)
     offset = _check_offset(vector("zmp_offset", zmp_offset, 2), margin, plan)
     standing = vector("standing_offset", standing_offset, 2)
-    anchors = [_anchor(phase, offset, standing) for phase in plan.phases]
+    leaving, reaching = _endpoints(plan, offset, standing)
     ticks = plan.phase_ticks(dt)
-    zmp = np.empty((ticks[-1], 2))
-    for index in range(len(plan.phases)):
-        start, stop = ticks[index], ticks[index + 1]
-        zmp[start:stop] = _phase_zmp(index, anchors, stop - start, plan, offset, standing)
-    phase_index = np.repeat(np.arange(len(plan.phases)), np.diff(ticks))
+    counts = np.diff(ticks)
+    phase_index = np.repeat(np.arange(len(plan.phases)), counts)
+    elapsed = np.arange(ticks[-1]) - ticks[phase_index] + 1.0
+    fraction = (elapsed / counts[phase_index])[:, None]
+    zmp = leaving[phase_index] + fraction * (reaching - leaving)[phase_index]
     reference = ZmpReference(
         dt, np.arange(ticks[-1]) * dt, zmp, plan.contact(dt), phase_index, margin, plan
     )
@@ -162,25 +162,22 @@ def _anchor(phase: Phase, offset: NDArray, standing: NDArray) -> NDArray | None:
     return stance.point([offset[0], inward * offset[1]])
 
 
-def _phase_zmp(
-    index: int,
-    anchors: list[NDArray | None],
-    ticks: int,
-    plan: FootstepPlan,
-    offset: NDArray,
-    standing: NDArray,
-) -> NDArray:
-    anchor = anchors[index]
-    if anchor is not None:
-        return np.tile(anchor, (ticks, 1))
-    before = anchors[index - 1] if index > 0 else None
-    after = anchors[index + 1] if index + 1 < len(anchors) else None
-    if before is None:
-        before = _standing_point(plan.initial["left"], plan.initial["right"], standing)
-    if after is None:
-        after = _standing_point(plan.final["left"], plan.final["right"], standing)
-    fraction = (np.arange(ticks) + 1.0) / ticks
-    return before + fraction[:, None] * (after - before)
+def _endpoints(plan: FootstepPlan, offset: NDArray, standing: NDArray) -> tuple[NDArray, NDArray]:
+    """``(P, 2)`` ZMP where each phase starts and ends (equal unless moving)."""
+    anchors = [_anchor(phase, offset, standing) for phase in plan.phases]
+    first = _standing_point(plan.initial["left"], plan.initial["right"], standing)
+    last = _standing_point(plan.final["left"], plan.final["right"], standing)
+    leaving, reaching = [], []
+    for index, anchor in enumerate(anchors):
+        if anchor is not None:
+            leaving.append(anchor)
+            reaching.append(anchor)
+            continue
+        before = anchors[index - 1] if index > 0 else None
+        after = anchors[index + 1] if index + 1 < len(anchors) else None
+        leaving.append(first if before is None else before)
+        reaching.append(last if after is None else after)
+    return np.array(leaving), np.array(reaching)
 
 
 def _check_standing(reference: ZmpReference) -> None:

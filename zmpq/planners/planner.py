@@ -55,6 +55,7 @@ def assemble_plan(
     com_height: float,
     feet: dict[str, FootTrajectory],
     gravity: float,
+    tracked_zmp: NDArray | None = None,
 ) -> WalkPlan:
     """A :class:`WalkPlan` from a horizontal CoM trajectory at constant height.
 
@@ -65,6 +66,8 @@ def assemble_plan(
         com_height: CoM height above the ground, in m.
         feet: Foot trajectories keyed by side.
         gravity: Gravity, in m/s^2 (for the cart-table ZMP).
+        tracked_zmp: ``(N, 2)`` ZMP the planner tracked, in m, if it is not
+            ``reference.zmp``.
     """
     ticks = len(reference)
     ground = float(reference.footsteps.initial["left"].position[2])
@@ -78,7 +81,7 @@ def assemble_plan(
         com_position=position,
         com_velocity=velocity,
         com_acceleration=acceleration,
-        zmp_reference=reference.zmp.copy(),
+        zmp_reference=(reference.zmp if tracked_zmp is None else tracked_zmp).copy(),
         zmp_planned=zmp_planned,
         left_foot=feet["left"],
         right_foot=feet["right"],

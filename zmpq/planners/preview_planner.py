@@ -64,21 +64,31 @@ class PreviewPlanner(WalkPlanner):
                 period or CoM height, and any bad footstep or ZMP parameter.
         """
         com = vector("com_start", com_start, 3)
-        dt = positive("dt", dt)
-        height = self._com_height(footsteps, com)
-        self._check_horizon(footsteps)
+        gains = self.gains(positive("dt", dt), self._com_height(footsteps, com))
+        return self.plan_with_gains(footsteps, com, gains)
+
+    def plan_with_gains(
+        self, footsteps: FootstepPlan, com_start: ArrayLike, gains: PreviewGains
+    ) -> WalkPlan:
+        """Plan the walk with precomputed gains (their period and CoM height).
+
+        A controller that replans often computes :meth:`gains` once and
+        calls this; the horizon checked is the one the gains were made for.
+
+        Raises:
+            InvalidParameterError: Horizon shorter than a step, and any bad
+                footstep or ZMP parameter.
+        """
+        com = vector("com_start", com_start, 3)
+        self._check_horizon(footsteps, gains.horizon)
         reference = zmp_reference(
-            footsteps,
-            dt,
-            self.margin,
-            self.zmp_offset,
-            self.standing_offset(footsteps, com),
+            footsteps, gains.dt, self.margin, self.zmp_offset, self.standing_offset(footsteps, com)
         )
         initial = np.zeros((3, 2))
         initial[0] = com[:2]
-        result = preview_trajectory(self.gains(dt, height), reference.zmp, initial)
-        feet = foot_trajectories(footsteps, dt, self.apex_height, self.apex_time)
-        return assemble_plan(reference, result.com, height, feet, self.gravity)
+        result = preview_trajectory(gains, reference.zmp, initial)
+        feet = foot_trajectories(footsteps, gains.dt, self.apex_height, self.apex_time)
+        return assemble_plan(reference, result.com, gains.com_height, feet, self.gravity)
 
     def _com_height(self, footsteps: FootstepPlan, com: np.ndarray) -> float:
         if self.com_height is not None:
@@ -86,12 +96,12 @@ class PreviewPlanner(WalkPlanner):
         ground = float(footsteps.initial["left"].position[2])
         return positive("com_height", com[2] - ground)
 
-    def _check_horizon(self, footsteps: FootstepPlan) -> None:
-        horizon = positive("horizon", self.horizon)
+    @staticmethod
+    def _check_horizon(footsteps: FootstepPlan, horizon: float) -> None:
         step = footsteps.parameters.step_duration
         if horizon < step - 1e-12:
             raise InvalidParameterError(
                 "horizon",
-                self.horizon,
+                horizon,
                 f">= one step ({step:.3f} s) for the preview to see it",
             )
