@@ -5,9 +5,17 @@ the whole ``plan()`` call (ZMP reference, CoM, swing feet, WalkPlan), the
 preview gains being computed once beforehand as a controller would, and
 separately the gain computation and the CoM pass alone. Target: the preview
 planner plans the walk in at most 3 ms.
+
+OpenBLAS is limited to one thread (unless the environment says otherwise):
+these are 4x4 problems, and on a shared 2-core machine its worker threads
+multiply the time of a Riccati solve by twenty.
 """
 
 from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import platform
 import timeit
@@ -29,10 +37,10 @@ STEPS = 10
 TARGET_MS = 3.0
 
 
-def median_ms(call: Callable[[], object], repeats: int, number: int = 1) -> float:
-    """Median wall time of ``call``, in ms."""
-    times = timeit.repeat(call, repeat=repeats, number=number)
-    return float(np.median(times)) / number * 1e3
+def timing_ms(call: Callable[[], object], repeats: int) -> tuple[float, float]:
+    """Median and minimum wall time of ``call`` over ``repeats`` runs, in ms."""
+    times = np.array(timeit.repeat(call, repeat=repeats, number=1)) * 1e3
+    return float(np.median(times)), float(times.min())
 
 
 def main() -> None:
@@ -49,37 +57,37 @@ def main() -> None:
     rows = [
         (
             "preview: plan_with_gains() (gains reused)",
-            median_ms(lambda: preview.plan_with_gains(footsteps, com, gains), 50),
+            timing_ms(lambda: preview.plan_with_gains(footsteps, com, gains), 50),
             TARGET_MS,
         ),
         (
             "preview: plan() incl. gains",
-            median_ms(lambda: preview.plan(footsteps, com, DT), 20),
+            timing_ms(lambda: preview.plan(footsteps, com, DT), 20),
             None,
         ),
         (
             "preview: gains (DARE + 320 preview gains)",
-            median_ms(lambda: PreviewGains.compute(DT, height), 20),
+            timing_ms(lambda: PreviewGains.compute(DT, height), 20),
             None,
         ),
         (
             "preview: CoM pass only",
-            median_ms(lambda: preview_trajectory(gains, reference.zmp), 50),
+            timing_ms(lambda: preview_trajectory(gains, reference.zmp), 50),
             None,
         ),
         (
             "preview: plan() at 1 ms incl. 1600 gains",
-            median_ms(lambda: preview.plan(footsteps, com, 0.001), 10),
+            timing_ms(lambda: preview.plan(footsteps, com, 0.001), 10),
             None,
         ),
         (
             "PlaCo WPG: plan() (50 ms pendulum)",
-            median_ms(lambda: placo_50.plan(footsteps, com, DT), 10),
+            timing_ms(lambda: placo_50.plan(footsteps, com, DT), 10),
             None,
         ),
         (
             "PlaCo WPG: plan() (20 ms pendulum)",
-            median_ms(lambda: placo_20.plan(footsteps, com, DT), 5),
+            timing_ms(lambda: placo_20.plan(footsteps, com, DT), 5),
             None,
         ),
     ]
@@ -88,11 +96,15 @@ def main() -> None:
         f"Planning benchmark: {STEPS}-step Talos walk, {ticks} ticks of {DT * 1e3:g} ms; "
         f"{platform.machine()}, python {platform.python_version()}, placo {version('placo')}"
     )
-    print(f"{'call':<45} {'median ms':>10} {'target ms':>10} {'':>5}")
-    for name, time_ms, target in rows:
-        verdict = "" if target is None else ("ok" if time_ms <= target else "MISS")
+    print(
+        f"load average {os.getloadavg()[0]:.2f}, "
+        f"OpenBLAS threads {os.environ['OPENBLAS_NUM_THREADS']}"
+    )
+    print(f"{'call':<45} {'median ms':>10} {'min ms':>8} {'target ms':>10} {'':>5}")
+    for name, (median, fastest), target in rows:
+        verdict = "" if target is None else ("ok" if median <= target else "MISS")
         target_text = "" if target is None else f"{target:.1f}"
-        print(f"{name:<45} {time_ms:>10.2f} {target_text:>10} {verdict:>5}")
+        print(f"{name:<45} {median:>10.2f} {fastest:>8.2f} {target_text:>10} {verdict:>5}")
 
 
 if __name__ == "__main__":

@@ -137,3 +137,30 @@ def test_invalid_walk_parameters(kwargs: dict[str, object], message: str) -> Non
 def test_unknown_first_side() -> None:
     with pytest.raises(UnknownChoiceError, match="unknown first side 'middle'; known: left, right"):
         WalkParameters(first_side="middle")
+
+
+@pytest.mark.parametrize(
+    ("step_length", "sideways", "steps"), [(0.2, 0.0, 5), (0.0, 0.04, 4), (0.15, -0.03, 6)]
+)
+def test_matches_placo_repetitive_planner_without_turning(
+    step_length: float, sideways: float, steps: int
+) -> None:
+    """PlaCo's FootstepsPlannerRepetitive places the same landings when not turning."""
+    import placo
+
+    parameters = placo.HumanoidParameters()
+    parameters.feet_spacing = 0.18
+    parameters.foot_length, parameters.foot_width = LENGTH, WIDTH
+    parameters.walk_max_dx_forward = parameters.walk_max_dy = parameters.walk_max_dtheta = 1.0
+    parameters.walk_dtheta_spacing = 0.0
+    planner = placo.FootstepsPlannerRepetitive(parameters)
+    planner.configure(step_length, sideways, 0.0, steps)
+    ours = _plan(steps=steps, step_length=step_length, sideways=sideways)
+    flying = placo.HumanoidRobot_Side.names[ours.steps[0].side]
+    theirs = planner.plan(
+        flying, LEFT.transform_sole_to_world.homogeneous, RIGHT.transform_sole_to_world.homogeneous
+    )
+    assert len(theirs) == len(ours.steps) + 2
+    for mine, placo_step in zip(ours.steps, list(theirs)[2:], strict=True):
+        assert str(placo_step.side).endswith(mine.side)
+        np.testing.assert_allclose(np.array(placo_step.frame)[:3, 3], mine.position, atol=1e-12)

@@ -236,7 +236,7 @@ def preview_trajectory(
 
 
 def simulate_linear(
-    transition: NDArray, initial: NDArray, forcing: NDArray, block: int = 24
+    transition: NDArray, initial: NDArray, forcing: NDArray, block: int = 16
 ) -> NDArray:
     r"""Simulate the linear system :math:`z_{k+1} = M z_k + g_k` without a per-tick loop.
 
@@ -244,8 +244,9 @@ def simulate_linear(
     length :math:`L`; inside a block
     :math:`z_{bL+j} = M^j z_{bL} + \sum_{i<j} M^{j-1-i} g_{bL+i}`, the second
     term for every block at once as one product with the block Toeplitz
-    matrix of the powers of :math:`M`; only the block starts are carried in a
-    loop (:math:`N / L` steps). No eigendecomposition is involved, so a
+    matrix of the powers of :math:`M`. The block starts obey the same kind of
+    recursion, :math:`z_{(b+1)L} = M^L z_{bL} + \ldots`, and are simulated
+    the same way, down to a loop of at most :math:`L` steps. No eigendecomposition is involved, so a
     nearly defective :math:`M` (the cart-table closed loop has a double pole)
     costs no accuracy.
 
@@ -259,6 +260,8 @@ def simulate_linear(
         ``(N, n, m)`` states.
     """
     ticks, size, columns = forcing.shape
+    if ticks <= block:
+        return _simulate_loop(transition, initial, forcing)
     blocks = -(-ticks // block)
     padded = np.zeros((blocks * block, size, columns))
     padded[:ticks] = forcing
@@ -267,20 +270,25 @@ def simulate_linear(
     for j in range(block):
         powers[j + 1] = transition @ powers[j]
     lags = np.arange(block)[:, None] - np.arange(block)[None, :] - 1
-    valid = lags >= 0
     lagged = powers[np.clip(lags, 0, block)].transpose(0, 2, 1, 3)  # [j, a, i, c]
-    toeplitz = np.where(valid[:, None, :, None], lagged, 0.0).reshape(block * size, -1)
+    toeplitz = np.where((lags >= 0)[:, None, :, None], lagged, 0.0).reshape(block * size, -1)
     grouped = padded.reshape(blocks, block * size, columns)
     free = (toeplitz @ grouped).reshape(blocks, block, size, columns)
     ends = np.concatenate(powers[block - 1 :: -1], axis=1) @ grouped  # (blocks, n, m)
-    starts = np.empty((blocks, size, columns))
-    starts[0] = initial
-    for b in range(1, blocks):
-        starts[b] = powers[block] @ starts[b - 1] + ends[b - 1]
+    starts = simulate_linear(powers[block], initial, ends, block)
     stacked = powers[:block].reshape(block * size, size)
     from_starts = np.tensordot(starts, stacked, axes=([1], [1]))  # (blocks, m, L n)
     states = from_starts.transpose(0, 2, 1).reshape(blocks, block, size, columns) + free
     return states.reshape(blocks * block, size, columns)[:ticks]
+
+
+def _simulate_loop(transition: NDArray, initial: NDArray, forcing: NDArray) -> NDArray:
+    states = np.empty(forcing.shape)
+    state = initial
+    for tick, force in enumerate(forcing):
+        states[tick] = state
+        state = transition @ state + force
+    return states
 
 
 def _initial_state(reference: NDArray, initial_state: ArrayLike | None) -> NDArray:
