@@ -13,7 +13,7 @@ from zmpq.footsteps import (
     FootstepPlan,
     WalkParameters,
     plan_footsteps,
-    rectangles_overlap,
+    polygons_overlap,
 )
 
 LENGTH, WIDTH = 0.2, 0.1
@@ -93,13 +93,13 @@ def test_overlapping_steps_raise() -> None:
         _plan(steps=3, step_width=0.05)
 
 
-def test_rectangles_overlap_against_hand_cases() -> None:
+def test_polygons_overlap_against_hand_cases() -> None:
     square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
-    assert rectangles_overlap(square, square + 0.5)
-    assert not rectangles_overlap(square, square + np.array([1.5, 0.0]))
+    assert polygons_overlap(square, square + 0.5)
+    assert not polygons_overlap(square, square + np.array([1.5, 0.0]))
     diamond = np.array([[2.1, 0.5], [2.6, 0.0], [3.1, 0.5], [2.6, 1.0]]) - [1.0, 0.0]
-    assert not rectangles_overlap(square, diamond + np.array([0.1, 0.0]))
-    assert rectangles_overlap(square, diamond - np.array([0.2, 0.0]))
+    assert not polygons_overlap(square, diamond + np.array([0.1, 0.0]))
+    assert polygons_overlap(square, diamond - np.array([0.2, 0.0]))
 
 
 def test_footstep_round_trips_its_placement() -> None:

@@ -162,3 +162,21 @@ def test_placo_rejects_durations_off_its_timestep(
     footsteps = robot_footsteps(talos, WalkParameters(steps=2, single_support_duration=0.63))
     with pytest.raises(InvalidParameterError, match="multiple of PlaCo's timestep 0.05 s"):
         placo_planner.plan(footsteps, talos.com(talos.reference_configuration()), 0.005)
+
+
+@pytest.mark.parametrize("name", ["talos", "romeo", "alexander"])
+def test_every_robot_walks_inside_its_supports(bipeds: dict[str, Biped], name: str) -> None:
+    biped = bipeds[name]
+    parameters = WalkParameters(steps=5, step_length=0.15, step_yaw=0.1)
+    footsteps = robot_footsteps(biped, parameters)
+    com = biped.com(biped.reference_configuration())
+    planner = PreviewPlanner()
+    plan = planner.plan(footsteps, com, 0.005)
+    reference = zmp_reference(
+        footsteps, 0.005, planner.margin, standing_offset=planner.standing_offset(footsteps, com)
+    )
+    assert reference.support_margins(plan.zmp_planned).min() >= planner.margin
+    for phase, start, end in _segments(plan.contact):
+        if phase != "double":
+            middle = (start + end) // 2
+            assert np.linalg.norm(plan.zmp_planned[middle] - plan.zmp_reference[middle]) < 1e-3

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from zmpq.biped import Biped
 from zmpq.exceptions import InvalidInputError, InvalidParameterError
 from zmpq.preview import (
     DEFAULT_COM_HEIGHT,
@@ -155,5 +156,14 @@ def test_bad_reference_and_window_shapes(gains: PreviewGains) -> None:
     with pytest.raises(InvalidInputError, match="initial_state"):
         preview_trajectory(gains, np.zeros((10, 2)), np.zeros(3))
     controller = PreviewController(gains, np.zeros((3, 2)))
-    with pytest.raises(InvalidParameterError, match="zmp_preview"):
+    with pytest.raises(InvalidInputError, match="`zmp_preview` must have 321 rows"):
         controller.step(np.zeros((5, 2)))
+    with pytest.raises(InvalidInputError, match="initial_state"):
+        PreviewController(gains, np.full((3, 2), np.nan))
+
+
+def test_gains_for_a_biped_use_its_com_height(talos: Biped) -> None:
+    gains = PreviewGains.for_biped(talos, dt=0.01)
+    q = talos.reference_configuration()
+    assert gains.com_height == pytest.approx(talos.com(q)[2])  # soles at z = 0
+    assert (gains.dt, gains.preview_ticks) == (0.01, 160)

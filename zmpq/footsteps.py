@@ -10,9 +10,9 @@ current walking frame,
     W_{k+1} = W_k \, T(\delta x, \delta y)\, R_z(\delta\theta),
 
 and the swing foot lands at :math:`W_{k+1}\,T(0, \pm w/2)` (``+`` for the
-left foot), :math:`w` being the step width. Step :math:`k` lifts the foot
-that is behind, so feet alternate; the last step brings the swing foot
-beside the other one, and the walk ends standing. A walk of ``n`` steps
+left foot), :math:`w` being the step width. Feet alternate, the first to
+swing being the one on the side the walk moves or turns towards; the last
+step brings the swing foot beside the other one, and the walk ends standing. A walk of ``n`` steps
 advances the walking frame ``n - 1`` times.
 
 The timeline is: an initial standing phase (double support), then per step
@@ -306,7 +306,7 @@ def _other(side: str) -> str:
 def _check_overlap(
     index: int, landing: Footstep, stance: Footstep, length: float, width: float
 ) -> None:
-    if rectangles_overlap(landing.corners(length, width), stance.corners(length, width)):
+    if polygons_overlap(landing.corners(length, width), stance.corners(length, width)):
         raise InvalidParameterError(
             f"step {index + 1} ({landing.side} foot)",
             landing.position[:2].round(4).tolist(),
@@ -315,7 +315,7 @@ def _check_overlap(
         )
 
 
-def rectangles_overlap(first: NDArray, second: NDArray) -> bool:
+def polygons_overlap(first: NDArray, second: NDArray) -> bool:
     """Whether two convex polygons ``(k, 2)`` (CCW) overlap (separating axes)."""
     for polygon in (first, second):
         edges = np.roll(polygon, -1, axis=0) - polygon

@@ -52,6 +52,7 @@ import scipy.linalg
 import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
+from zmpq.biped import Biped
 from zmpq.exceptions import InvalidInputError, InvalidParameterError
 from zmpq.validation import matrix, positive
 from zmpq.zmp import GRAVITY
@@ -96,6 +97,20 @@ class PreviewGains:
     def preview_ticks(self) -> int:
         """Number of previewed reference samples :math:`N`."""
         return len(self.preview)
+
+    @classmethod
+    def for_biped(
+        cls, biped: Biped, dt: float = DEFAULT_PERIOD, horizon: float = DEFAULT_HORIZON
+    ) -> PreviewGains:
+        """Gains with Kajita's weights at the robot's own CoM height.
+
+        The height is that of the CoM above the soles at the reference
+        configuration, in m.
+        """
+        q = biped.reference_configuration()
+        soles = biped.foot_placements(q)
+        ground = 0.5 * (soles["left"].translation[2] + soles["right"].translation[2])
+        return cls.compute(dt, float(biped.com(q)[2] - ground), horizon)
 
     @classmethod
     def compute(
@@ -296,10 +311,14 @@ def _initial_state(reference: NDArray, initial_state: ArrayLike | None) -> NDArr
         x0 = np.zeros((3, 2))
         x0[0] = reference[0]
         return x0
-    x0 = np.asarray(initial_state, dtype=float)
-    if x0.shape != (3, 2) or not np.isfinite(x0).all():
-        raise InvalidInputError("initial_state", initial_state, "must be finite, shape (3, 2)")
-    return x0
+    return _com_state(initial_state)
+
+
+def _com_state(value: ArrayLike) -> NDArray:
+    state = np.array(value, dtype=float)
+    if state.shape != (3, 2) or not np.isfinite(state).all():
+        raise InvalidInputError("initial_state", value, "must be finite, shape (3, 2)")
+    return state
 
 
 def _preview_sum(gains: PreviewGains, reference: NDArray) -> NDArray:
@@ -346,7 +365,7 @@ class PreviewController:
 
     def __init__(self, gains: PreviewGains, initial_state: ArrayLike) -> None:
         self.gains = gains
-        self._state = _initial_state(np.zeros((1, 2)), initial_state).copy()
+        self._state = _com_state(initial_state)
         self._error_sum = np.zeros(2)
 
     @property
@@ -372,10 +391,10 @@ class PreviewController:
         """
         window = matrix("zmp_preview", zmp_preview, 2)
         if len(window) != self.gains.preview_ticks + 1:
-            raise InvalidParameterError(
+            raise InvalidInputError(
                 "zmp_preview",
                 f"{len(window)} rows",
-                f"{self.gains.preview_ticks + 1} rows",
+                f"must have {self.gains.preview_ticks + 1} rows (now and the horizon)",
             )
         self._error_sum += self.gains.C @ self._state - window[0]
         jerk = (
