@@ -164,3 +164,11 @@ def test_matches_placo_repetitive_planner_without_turning(
     for mine, placo_step in zip(ours.steps, list(theirs)[2:], strict=True):
         assert str(placo_step.side).endswith(mine.side)
         np.testing.assert_allclose(np.array(placo_step.frame)[:3, 3], mine.position, atol=1e-12)
+
+
+def test_period_longer_than_a_phase_is_rejected() -> None:
+    plan = _plan(steps=2, double_support_duration=0.1)
+    with pytest.raises(
+        InvalidParameterError, match=r"`dt` must be <= the shortest phase \(0.1 s\)"
+    ):
+        plan.phase_ticks(0.3)

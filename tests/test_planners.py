@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from zmpq.biped import Biped
-from zmpq.exceptions import InvalidParameterError, UnknownChoiceError
+from zmpq.exceptions import InvalidParameterError, PlanningError, UnknownChoiceError
 from zmpq.footsteps import WalkParameters
 from zmpq.pattern import plan_walk, robot_footsteps
 from zmpq.planners.placo_planner import PlacoPlanner
@@ -180,3 +180,21 @@ def test_every_robot_walks_inside_its_supports(bipeds: dict[str, Biped], name: s
         if phase != "double":
             middle = (start + end) // 2
             assert np.linalg.norm(plan.zmp_planned[middle] - plan.zmp_reference[middle]) < 1e-3
+
+
+def test_placo_failure_is_a_planning_error(
+    talos: Biped, placo_planner: PlacoPlanner, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import placo
+
+    class FailingGenerator:
+        def __init__(self, *args: object) -> None:
+            pass
+
+        def plan(self, *args: object) -> None:
+            raise RuntimeError("Failed to plan CoM trajectory")
+
+    monkeypatch.setattr(placo, "WalkPatternGenerator", FailingGenerator)
+    footsteps = robot_footsteps(talos, WalkParameters(steps=2))
+    with pytest.raises(PlanningError, match="PlaCo could not plan the walk: Failed to plan"):
+        placo_planner.plan(footsteps, talos.com(talos.reference_configuration()), 0.005)

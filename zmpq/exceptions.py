@@ -98,3 +98,7 @@ class FrameNotFoundError(RobotDescriptionError):
     def __init__(self, source: object, frame: str, kind: str = "frame") -> None:
         self.frame = frame
         super().__init__(source, f"{kind} {frame!r} is not in the URDF model")
+
+
+class PlanningError(ZmpqError):
+    """A walk planner found no trajectory (its solver failed or was infeasible)."""

@@ -210,10 +210,18 @@ class FootstepPlan:
         """``(len(phases) + 1,)`` tick index where each phase starts, then the end.
 
         Phase boundaries are rounded to the nearest tick of period ``dt`` (s).
+
+        Raises:
+            InvalidParameterError: ``dt`` not positive, or so long that a
+                phase would get no tick.
         """
         positive("dt", dt)
         boundaries = [phase.start for phase in self.phases] + [self.duration]
-        return np.round(np.array(boundaries) / dt).astype(int)
+        ticks = np.round(np.array(boundaries) / dt).astype(int)
+        if np.any(np.diff(ticks) < 1):
+            shortest = min(phase.duration for phase in self.phases)
+            raise InvalidParameterError("dt", dt, f"<= the shortest phase ({shortest} s)")
+        return ticks
 
     def contact(self, dt: float) -> NDArray:
         """``(N,)`` contact phase per tick of period ``dt`` (s)."""

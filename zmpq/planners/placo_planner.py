@@ -20,7 +20,7 @@ import placo
 from numpy.typing import ArrayLike, NDArray
 
 from zmpq.biped import Biped
-from zmpq.exceptions import InvalidParameterError, ZmpqError
+from zmpq.exceptions import InvalidParameterError, PlanningError
 from zmpq.footsteps import Footstep, FootstepPlan, Phase
 from zmpq.placo_model import write_placo_urdf
 from zmpq.planners.planner import WalkPlanner, assemble_plan
@@ -29,10 +29,6 @@ from zmpq.validation import positive, vector
 from zmpq.walk_plan import WalkPlan
 from zmpq.zmp import GRAVITY
 from zmpq.zmp_reference import DEFAULT_MARGIN, ZmpReference, zmp_reference
-
-
-class PlacoPlanningError(ZmpqError):
-    """PlaCo's walk pattern generator found no CoM trajectory."""
 
 
 class PlacoPlanner(WalkPlanner):
@@ -78,7 +74,7 @@ class PlacoPlanner(WalkPlanner):
 
         Raises:
             InvalidParameterError: Non-positive period or CoM height, bad margin.
-            PlacoPlanningError: PlaCo's QP has no solution.
+            PlanningError: PlaCo's QP has no solution.
         """
         com = vector("com_start", com_start, 3)
         dt = positive("dt", dt)
@@ -109,7 +105,7 @@ class PlacoPlanner(WalkPlanner):
         try:
             return generator.plan(supports, com, 0.0)
         except RuntimeError as err:
-            raise PlacoPlanningError(f"PlaCo could not plan the walk: {err}") from err
+            raise PlanningError(f"PlaCo could not plan the walk: {err}") from err
 
     def _parameters(self, footsteps: FootstepPlan, height: float) -> placo.HumanoidParameters:
         walk = footsteps.parameters
