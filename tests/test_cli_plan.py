@@ -53,3 +53,12 @@ def test_overlapping_steps_are_a_clean_error(
 def test_bad_period_is_a_clean_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["plan", "--dt", "0", "--out", str(tmp_path)]) == 2
     assert "`dt` must be a finite number > 0 (got 0.0)" in capsys.readouterr().err
+
+
+def test_swing_and_margin_options_reach_the_plan(tmp_path: Path) -> None:
+    argv = ["plan", "--steps", "2", "--apex-height", "0.08", "--zmp-margin", "0.03"]
+    assert main([*argv, "--quiet", "--out", str(tmp_path)]) == 0
+    frame = pd.read_csv(tmp_path / "plan.csv")
+    highest = max(frame["left_foot_z_m"].max(), frame["right_foot_z_m"].max())
+    assert highest == pytest.approx(0.08, abs=1e-4)
+    assert main([*argv[:-1], "0.07", "--out", str(tmp_path)]) == 2

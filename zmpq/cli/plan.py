@@ -27,6 +27,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--sideways", type=float, default=0.0, help="per step, in m, left > 0")
     parser.add_argument("--single-support", type=float, default=0.6, help="in s")
     parser.add_argument("--double-support", type=float, default=0.2, help="in s")
+    parser.add_argument("--apex-height", type=float, default=0.05, help="swing apex, in m")
+    parser.add_argument("--zmp-margin", type=float, default=0.02, help="in m")
     parser.add_argument("--dt", type=float, default=0.005, help="control period, in s")
     parser.add_argument("--planner", choices=PLANNERS, default="preview")
     parser.add_argument("--out", type=Path, default=Path("out/plan"), help="output directory")
@@ -73,6 +75,8 @@ def run(args: argparse.Namespace) -> int:
         sideways=args.sideways,
         single_support_duration=args.single_support,
         double_support_duration=args.double_support,
+        apex_height=args.apex_height,
+        zmp_margin=args.zmp_margin,
         planner=args.planner,
     )
     out = Path(args.out)
