@@ -198,3 +198,9 @@ def test_placo_failure_is_a_planning_error(
     footsteps = robot_footsteps(talos, WalkParameters(steps=2))
     with pytest.raises(PlanningError, match="PlaCo could not plan the walk: Failed to plan"):
         placo_planner.plan(footsteps, talos.com(talos.reference_configuration()), 0.005)
+
+
+def test_planning_is_deterministic(talos: Biped, walk: WalkPlan) -> None:
+    again = plan_walk(talos, steps=10, step_length=0.2, dt=0.005)
+    for name in ("com_position", "com_velocity", "com_acceleration", "zmp_planned"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(walk, name))
