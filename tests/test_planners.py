@@ -204,3 +204,19 @@ def test_planning_is_deterministic(talos: Biped, walk: WalkPlan) -> None:
     again = plan_walk(talos, steps=10, step_length=0.2, dt=0.005)
     for name in ("com_position", "com_velocity", "com_acceleration", "zmp_planned"):
         np.testing.assert_array_equal(getattr(again, name), getattr(walk, name))
+
+
+@pytest.mark.parametrize("initial_duration", [0.5, 0.8, 1.0])
+def test_short_standing_start_stays_inside_the_supports(
+    talos: Biped, initial_duration: float
+) -> None:
+    footsteps = robot_footsteps(talos, WalkParameters(steps=4, initial_duration=initial_duration))
+    com = talos.com(talos.reference_configuration())
+    planner = PreviewPlanner()
+    plan = planner.plan(footsteps, com, 0.005)
+    reference = zmp_reference(
+        footsteps, 0.005, planner.margin, standing_offset=planner.standing_offset(footsteps, com)
+    )
+    assert reference.support_margins(plan.zmp_planned).min() >= planner.margin
+    np.testing.assert_array_equal(plan.com_velocity[0], 0.0)
+    np.testing.assert_array_equal(plan.com_acceleration[0], 0.0)

@@ -15,6 +15,7 @@ from zmpq.preview import (
     PreviewGains,
     cart_table_matrices,
     preview_trajectory,
+    startup_window,
 )
 from zmpq.zmp import GRAVITY
 
@@ -167,3 +168,31 @@ def test_gains_for_a_biped_use_its_com_height(talos: Biped) -> None:
     q = talos.reference_configuration()
     assert gains.com_height == pytest.approx(talos.com(q)[2])  # soles at z = 0
     assert (gains.dt, gains.preview_ticks) == (0.01, 160)
+
+
+@pytest.mark.parametrize("startup", [1, 100, 250])
+def test_startup_preview_matches_the_streaming_controller(
+    gains: PreviewGains, startup: int
+) -> None:
+    reference = _walk_like_reference(gains.dt)[:900]
+    whole = preview_trajectory(gains, reference, startup_ticks=startup)
+    horizon = gains.preview_ticks
+    padded = np.vstack([reference, np.repeat(reference[-1:], horizon, axis=0)])
+    controller = PreviewController(gains, whole.com[0])
+    for tick in range(len(reference)):
+        np.testing.assert_allclose(controller.state, whole.com[tick], atol=1e-9)
+        window = startup_window(padded[tick : tick + horizon + 1], min(horizon, startup + tick))
+        controller.step(window)
+
+
+def test_startup_removes_the_kick_of_a_late_start(gains: PreviewGains) -> None:
+    """A weight shift 0.8 s after a start at rest: the growing preview stays closer."""
+    reference = _walk_like_reference(gains.dt)[round(0.8 / gains.dt) :]
+    kajita = preview_trajectory(gains, reference)
+    growing = preview_trajectory(gains, reference, startup_ticks=round(0.8 / gains.dt))
+    standing = slice(0, round(0.8 / gains.dt))
+    kick = np.abs(kajita.zmp[standing] - reference[standing]).max()
+    gentle = np.abs(growing.zmp[standing] - reference[standing]).max()
+    assert gentle < kick / 3
+    full = round(DEFAULT_HORIZON / gains.dt)
+    np.testing.assert_allclose(growing.com[full:, 0], kajita.com[full:, 0], atol=2e-3)

@@ -223,12 +223,21 @@ def preview_trajectory(
     gains: PreviewGains,
     zmp_reference: ArrayLike,
     initial_state: ArrayLike | None = None,
+    startup_ticks: int | None = None,
 ) -> PreviewResult:
-    """Run the preview controller over a whole ZMP reference, vectorised.
+    r"""Run the preview controller over a whole ZMP reference, vectorised.
 
     The reference is held at its last value beyond its end. The preview sum
     is a convolution; the closed loop, a linear time-invariant system driven
     by the reference, is run block by block (see :func:`simulate_linear`).
+
+    A controller that starts at rest while a change of the reference is
+    already inside its horizon must catch up at once: the ZMP kicks away from
+    the reference in the first ticks (15 cm for a weight shift 0.8 s ahead
+    with Kajita's 1.6 s). With ``startup_ticks`` :math:`n_0`, the preview at
+    tick :math:`k` sees only :math:`\min(N, n_0 + k)` samples ahead and holds
+    the last one seen beyond them: it starts as long as the standing phase
+    and grows one sample per tick up to the full horizon.
 
     Args:
         gains: Preview gains.
@@ -236,6 +245,8 @@ def preview_trajectory(
         initial_state: ``(3, 2)`` initial CoM state (position, velocity,
             acceleration per axis); default: at rest above the first
             reference point.
+        startup_ticks: Samples the preview sees at the first tick (``None``:
+            the full horizon from the start, Kajita's controller).
 
     Returns:
         The CoM trajectory, its jerk and its cart-table ZMP.
@@ -243,6 +254,8 @@ def preview_trajectory(
     reference = matrix("zmp_reference", zmp_reference, 2)
     x0 = _initial_state(reference, initial_state)
     feedforward = _preview_sum(gains, reference)
+    if startup_ticks is not None:
+        _start_up(gains, reference, feedforward, max(1, int(startup_ticks)))
     closed_loop, input_matrix = _closed_loop(gains)
     drive = np.stack([reference, feedforward], axis=1)  # (N, 2 inputs, 2 axes)
     forcing = np.einsum("ij,kja->kia", input_matrix, drive, optimize=True)
@@ -327,6 +340,27 @@ def _preview_sum(gains: PreviewGains, reference: NDArray) -> NDArray:
     padded = np.vstack([reference[1:], np.repeat(reference[-1:], ticks, axis=0)])
     kernel = gains.preview[::-1, None]
     return scipy.signal.oaconvolve(padded, kernel, mode="valid", axes=0)[: len(reference)]
+
+
+def startup_window(window: NDArray, visible: int) -> NDArray:
+    """A preview window ``(N + 1, 2)`` that holds its sample ``visible`` beyond it."""
+    held = np.array(window, dtype=float)
+    held[visible + 1 :] = held[visible]
+    return held
+
+
+def _start_up(gains: PreviewGains, reference: NDArray, feedforward: NDArray, startup: int) -> None:
+    """Overwrite the preview sum of the first ticks with the growing preview."""
+    horizon = gains.preview_ticks
+    ticks = min(max(horizon - startup, 0), len(reference))
+    if ticks == 0:
+        return
+    visible = startup + np.arange(ticks)  # (K,) samples seen at tick k
+    padded = np.vstack([reference, np.repeat(reference[-1:], horizon + 1, axis=0)])
+    lags = np.arange(1, horizon + 1)
+    seen = np.minimum(lags[None, :], visible[:, None])  # (K, N) lag actually read
+    rows = np.arange(ticks)[:, None] + seen
+    feedforward[:ticks] = np.einsum("j,kja->ka", gains.preview, padded[rows])
 
 
 def _closed_loop(gains: PreviewGains) -> tuple[NDArray, NDArray]:

@@ -22,6 +22,11 @@ from zmpq.zmp_reference import DEFAULT_MARGIN, zmp_reference
 class PreviewPlanner(WalkPlanner):
     """Cart-table preview control of the CoM on the ZMP reference.
 
+    The walk starts at rest. If the initial standing phase is shorter than
+    the horizon, the preview starts as long as that phase and grows to the
+    horizon (``startup_ticks`` of :func:`~zmpq.preview.preview_trajectory`),
+    so the planned ZMP does not kick away from the reference at the start.
+
     Attributes:
         com_height: CoM height above the ground, in m (``None``: the height
             of ``com_start`` above the soles).
@@ -86,7 +91,9 @@ class PreviewPlanner(WalkPlanner):
         )
         initial = np.zeros((3, 2))
         initial[0] = com[:2]
-        result = preview_trajectory(gains, reference.zmp, initial)
+        standing = footsteps.phases[0].standing
+        startup = int(footsteps.phase_ticks(gains.dt)[1]) if standing else 1
+        result = preview_trajectory(gains, reference.zmp, initial, startup_ticks=startup)
         feet = foot_trajectories(footsteps, gains.dt, self.apex_height, self.apex_time)
         return assemble_plan(reference, result.com, gains.com_height, feet, self.gravity)
 
