@@ -14,6 +14,7 @@ from zmpq.footsteps import (
     WalkParameters,
     plan_footsteps,
     polygons_overlap,
+    walking_frame,
 )
 
 LENGTH, WIDTH = 0.2, 0.1
@@ -172,3 +173,11 @@ def test_period_longer_than_a_phase_is_rejected() -> None:
         InvalidParameterError, match=r"`dt` must be <= the shortest phase \(0.1 s\)"
     ):
         plan.phase_ticks(0.3)
+
+
+def test_walking_frame_is_midway_with_the_mean_yaw() -> None:
+    left = Footstep("left", np.array([0.1, 0.2, 0.0]), 3.0)
+    right = Footstep("right", np.array([0.3, 0.0, 0.0]), -3.0)
+    x, y, yaw = walking_frame(left, right)
+    assert (x, y) == pytest.approx((0.2, 0.1))
+    assert abs(yaw) == pytest.approx(np.pi)  # the mean of +-3 rad, across the wrap

@@ -278,16 +278,26 @@ def plan_footsteps(
     )
 
 
-def _walking_frames(
-    left: Footstep, right: Footstep, parameters: WalkParameters
-) -> list[tuple[float, float, float]]:
-    """Walking frames ``(x, y, yaw)``: initial, then one per landing."""
+def walking_frame(left: Footstep, right: Footstep) -> tuple[float, float, float]:
+    """The walking frame ``(x, y, yaw)`` of a stance.
+
+    ``(x, y)`` is the point midway between the sole origins, in m; ``yaw`` the
+    mean yaw of the feet, in rad.
+    """
     x, y = 0.5 * (left.position[:2] + right.position[:2])
     yaw = math.atan2(
         math.sin(left.yaw) + math.sin(right.yaw),
         math.cos(left.yaw) + math.cos(right.yaw),
     )
-    frames = [(float(x), float(y), yaw)]
+    return float(x), float(y), yaw
+
+
+def _walking_frames(
+    left: Footstep, right: Footstep, parameters: WalkParameters
+) -> list[tuple[float, float, float]]:
+    """Walking frames ``(x, y, yaw)``: initial, then one per landing."""
+    x, y, yaw = walking_frame(left, right)
+    frames = [(x, y, yaw)]
     for _ in range(parameters.steps - 1):
         c, s = math.cos(yaw), math.sin(yaw)
         x += c * parameters.step_length - s * parameters.sideways

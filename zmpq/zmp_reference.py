@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from zmpq.exceptions import InvalidParameterError
-from zmpq.footsteps import Footstep, FootstepPlan, Phase
+from zmpq.footsteps import Footstep, FootstepPlan, Phase, walking_frame
 from zmpq.support import SupportPolygon
 from zmpq.validation import positive, vector
 
@@ -142,13 +142,9 @@ def _check_offset(offset: NDArray, margin: float, plan: FootstepPlan) -> NDArray
 
 
 def _standing_point(left: Footstep, right: Footstep, offset: NDArray) -> NDArray:
-    yaw = math.atan2(
-        math.sin(left.yaw) + math.sin(right.yaw),
-        math.cos(left.yaw) + math.cos(right.yaw),
-    )
+    x, y, yaw = walking_frame(left, right)
     c, s = math.cos(yaw), math.sin(yaw)
-    middle = 0.5 * (left.position[:2] + right.position[:2])
-    return middle + np.array([c * offset[0] - s * offset[1], s * offset[0] + c * offset[1]])
+    return np.array([x + c * offset[0] - s * offset[1], y + s * offset[0] + c * offset[1]])
 
 
 def _anchor(phase: Phase, offset: NDArray, standing: NDArray) -> NDArray | None:

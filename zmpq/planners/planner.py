@@ -8,7 +8,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from zmpq.footsteps import FootstepPlan
+from zmpq.footsteps import FootstepPlan, walking_frame
 from zmpq.walk_plan import FootTrajectory, WalkPlan
 from zmpq.zmp_reference import ZmpReference
 
@@ -42,9 +42,8 @@ class WalkPlanner(ABC):
     @staticmethod
     def standing_offset(footsteps: FootstepPlan, com_start: NDArray) -> NDArray:
         """CoM ground projection from the middle of the feet, in the walking frame (m)."""
-        left, right = footsteps.initial["left"], footsteps.initial["right"]
-        yaw = np.arctan2(np.sin(left.yaw) + np.sin(right.yaw), np.cos(left.yaw) + np.cos(right.yaw))
-        delta = com_start[:2] - 0.5 * (left.position[:2] + right.position[:2])
+        x, y, yaw = walking_frame(footsteps.initial["left"], footsteps.initial["right"])
+        delta = com_start[:2] - np.array([x, y])
         c, s = np.cos(yaw), np.sin(yaw)
         return np.array([c * delta[0] + s * delta[1], -s * delta[0] + c * delta[1]])
 
