@@ -123,6 +123,10 @@ def test_placo_plans_on_the_same_footsteps_and_timeline(both_plans: tuple) -> No
     np.testing.assert_array_equal(placo_plan.contact, preview.contact)
     for side in ("left", "right"):
         np.testing.assert_allclose(placo_plan.foot(side).position, preview.foot(side).position)
+    double = placo_plan.contact == "double"
+    middle = 0.5 * (placo_plan.left_foot.position + placo_plan.right_foot.position)[:, :2]
+    np.testing.assert_allclose(placo_plan.zmp_reference[double], middle[double], atol=1e-12)
+    np.testing.assert_allclose(placo_plan.zmp_reference[~double], preview.zmp_reference[~double])
 
 
 def test_placo_and_preview_com_agree(both_plans: tuple) -> None:
