@@ -224,3 +224,21 @@ def test_short_standing_start_stays_inside_the_supports(
     assert reference.support_margins(plan.zmp_planned).min() >= planner.margin
     np.testing.assert_array_equal(plan.com_velocity[0], 0.0)
     np.testing.assert_array_equal(plan.com_acceleration[0], 0.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "message"),
+    [
+        ({"apex_height": 0.0}, InvalidParameterError, "`apex_height` must be a finite number > 0"),
+        ({"zmp_margin": 0.07}, InvalidParameterError, r"`margin` must be in \[0, 0.061\) m"),
+        ({"sideways": float("inf")}, InvalidParameterError, "`sideways` must be a finite number"),
+        ({"steps": 0}, InvalidParameterError, "`steps` must be an integer >= 1"),
+        ({"first_side": "up"}, UnknownChoiceError, "unknown first side 'up'; known: left, right"),
+        ({"dt": 0.5}, InvalidParameterError, r"`dt` must be <= the shortest phase \(0.2 s\)"),
+    ],
+)
+def test_plan_walk_reports_bad_parameters(
+    talos: Biped, kwargs: dict[str, object], error: type[Exception], message: str
+) -> None:
+    with pytest.raises(error, match=message):
+        plan_walk(talos, **{"steps": 2, **kwargs})  # type: ignore[arg-type]
