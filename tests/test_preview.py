@@ -196,3 +196,24 @@ def test_startup_removes_the_kick_of_a_late_start(gains: PreviewGains) -> None:
     assert gentle < kick / 3
     full = round(DEFAULT_HORIZON / gains.dt)
     np.testing.assert_allclose(growing.com[full:, 0], kajita.com[full:, 0], atol=2e-3)
+
+
+def test_tail_gain_is_the_rest_of_the_preview_series(gains: PreviewGains) -> None:
+    """Closed-form tail = the gains a 60 s horizon adds; all gains sum to -G_x[0]."""
+    long = PreviewGains.compute(horizon=60.0)
+    np.testing.assert_allclose(long.preview[: gains.preview_ticks], gains.preview, atol=1e-9)
+    assert gains.tail == pytest.approx(long.preview[gains.preview_ticks :].sum(), rel=1e-9)
+    assert gains.window.sum() == pytest.approx(-gains.state[0], rel=1e-9)
+    assert PreviewGains.compute(hold_beyond_horizon=False).tail == 0.0
+
+
+def test_plan_does_not_depend_on_the_world_origin(gains: PreviewGains) -> None:
+    reference = _walk_like_reference(gains.dt)
+    shift = np.array([10.0, -4.0])
+    here = preview_trajectory(gains, reference)
+    there = preview_trajectory(gains, reference + shift)
+    np.testing.assert_allclose(there.com[:, 0] - shift, here.com[:, 0], atol=1e-8)
+    np.testing.assert_allclose(there.com[:, 1:], here.com[:, 1:], atol=1e-7)
+    kajita = PreviewGains.compute(hold_beyond_horizon=False)
+    drift = preview_trajectory(kajita, reference + shift).zmp - shift
+    assert np.abs(drift - preview_trajectory(kajita, reference).zmp).max() > 0.1

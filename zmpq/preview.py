@@ -40,12 +40,20 @@ solution of the discrete algebraic Riccati equation of
     X_1 = -\tilde A_c^\top P \tilde I, \quad X_j = \tilde A_c^\top X_{j-1},
     \quad \tilde A_c = \tilde A - \tilde B (G_i, G_x),
     \quad \tilde I = (1, 0, 0, 0)^\top .
+
+Kajita's law stops the preview sum at :math:`N`. zmpq holds the reference
+beyond the horizon at its last previewed value instead, adding
+:math:`G_{\mathrm{tail}}\, p^{\mathrm{ref}}_{k+N}` with
+:math:`G_{\mathrm{tail}} = \sum_{j > N} G_d(j)
+= (R + \tilde B^\top P \tilde B)^{-1} \tilde B^\top (\tilde A_c^\top)^{N-1}
+(I - \tilde A_c^\top)^{-1} X_1`, which makes the plan independent of where
+the world origin is (see :meth:`PreviewGains.compute`).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg
@@ -69,7 +77,7 @@ DEFAULT_HORIZON = 1.6
 
 @dataclass(frozen=True)
 class PreviewGains:
-    """Gains of the preview controller for one period, height and horizon.
+    r"""Gains of the preview controller for one period, height and horizon.
 
     Attributes:
         dt: Control period, in s.
@@ -81,6 +89,9 @@ class PreviewGains:
         integral: Gain :math:`G_i` on the sum of ZMP errors, in m/s^3 per m.
         state: ``(3,)`` state gain :math:`G_x`.
         preview: ``(N,)`` preview gains :math:`G_d(1..N)` on future references.
+        tail: :math:`\sum_{j > N} G_d(j)`, the weight of the reference beyond
+            the horizon, taken equal to the last previewed one; 0 for
+            Kajita's law, which drops it (see :meth:`compute`).
     """
 
     dt: float
@@ -92,11 +103,19 @@ class PreviewGains:
     integral: float
     state: NDArray
     preview: NDArray
+    tail: float = 0.0
 
     @property
     def preview_ticks(self) -> int:
         """Number of previewed reference samples :math:`N`."""
         return len(self.preview)
+
+    @property
+    def window(self) -> NDArray:
+        """``(N,)`` gains applied to the previewed samples, the tail on the last."""
+        gains = self.preview.copy()
+        gains[-1] += self.tail
+        return gains
 
     @classmethod
     def for_biped(
@@ -122,8 +141,18 @@ class PreviewGains:
         qx: float = 0.0,
         r: float = 1e-6,
         gravity: float = GRAVITY,
+        hold_beyond_horizon: bool = True,
     ) -> PreviewGains:
-        """Solve the Riccati equation and the preview gains.
+        r"""Solve the Riccati equation and the preview gains.
+
+        Kajita's law sums the preview over the horizon only, as if the
+        reference beyond it were zero, that is at the world origin: at rest
+        over a constant reference :math:`r` it commands the jerk
+        :math:`-(G_{x,1} + \sum_{j \le N} G_d(j))\, r \ne 0`, so the plan depends
+        on where the origin is (a walk 1 m away plans its ZMP 13 cm
+        differently). Since :math:`\sum_{j \ge 1} G_d(j) = -G_{x,1}`, holding
+        the reference beyond the horizon at its last previewed value, the
+        default, makes the law the same wherever the walk is.
 
         Args:
             dt: Control period, in s.
@@ -133,6 +162,8 @@ class PreviewGains:
             qx: Weight of the state increments (same on all three states).
             r: Weight of the jerk increment, in s^6/m^2.
             gravity: Gravity, in m/s^2.
+            hold_beyond_horizon: Hold the reference beyond the horizon
+                (``tail`` gain) rather than drop it (Kajita's law).
 
         Raises:
             InvalidParameterError: Non-positive period, height, horizon,
@@ -147,7 +178,8 @@ class PreviewGains:
         if ticks < 1:
             raise InvalidParameterError("horizon", horizon, f">= dt = {dt} s")
         A, B, C = cart_table_matrices(dt, com_height, positive("gravity", gravity))
-        return cls._solve(dt, com_height, horizon, A, B, C, (qe, float(qx), r), ticks)
+        gains = cls._solve(dt, com_height, horizon, A, B, C, (qe, float(qx), r), ticks)
+        return gains if hold_beyond_horizon else replace(gains, tail=0.0)
 
     @classmethod
     def _solve(
@@ -173,18 +205,29 @@ class PreviewGains:
         scale = 1.0 / (r + b @ P @ b)
         K = scale * (b @ P @ A_aug)
         closed_loop_T = (A_aug - np.outer(b, K)).T
+        first = -closed_loop_T @ P[:, 0]  # X_1
         preview = np.empty(ticks)
         preview[0] = -K[0]
-        preview[1:] = scale * _power_series(closed_loop_T, b, -closed_loop_T @ P[:, 0], ticks - 1)
-        return cls(dt, com_height, horizon, A, B, C, float(K[0]), K[1:].copy(), preview)
+        preview[1:] = scale * _power_series(closed_loop_T, b, first, ticks - 1)
+        tail = scale * _series_tail(closed_loop_T, b, first, ticks - 1)
+        return cls(dt, com_height, horizon, A, B, C, float(K[0]), K[1:].copy(), preview, tail)
 
 
 def _power_series(matrix: NDArray, left: NDArray, right: NDArray, count: int) -> NDArray:
-    """``[left @ matrix**j @ right for j in range(count)]`` through the eigenvalues."""
-    eigenvalues, vectors = np.linalg.eig(matrix)
-    weights = (left @ vectors) * np.linalg.solve(vectors, right)
-    powers = eigenvalues[None, :] ** np.arange(count)[:, None]
-    return np.asarray((powers @ weights).real)
+    """``[left @ matrix**j @ right for j in range(count)]`` by doubling (no eigenvectors)."""
+    columns = right[:, None]
+    power = matrix
+    while columns.shape[1] < count:
+        columns = np.hstack([columns, power @ columns])
+        power = power @ power
+    return np.asarray(left @ columns[:, :count])
+
+
+def _series_tail(matrix: NDArray, left: NDArray, right: NDArray, start: int) -> float:
+    """``sum_{j >= start} left @ matrix**j @ right`` for a stable ``matrix``."""
+    identity = np.eye(len(matrix))
+    rest = np.linalg.solve(identity - matrix, right)
+    return float(left @ np.linalg.matrix_power(matrix, start) @ rest)
 
 
 def cart_table_matrices(
@@ -338,7 +381,7 @@ def _preview_sum(gains: PreviewGains, reference: NDArray) -> NDArray:
     """``f_k = sum_j G_d(j) r_{k+j}``, the reference held after its end."""
     ticks = gains.preview_ticks
     padded = np.vstack([reference[1:], np.repeat(reference[-1:], ticks, axis=0)])
-    kernel = gains.preview[::-1, None]
+    kernel = gains.window[::-1, None]
     return scipy.signal.oaconvolve(padded, kernel, mode="valid", axes=0)[: len(reference)]
 
 
@@ -360,7 +403,7 @@ def _start_up(gains: PreviewGains, reference: NDArray, feedforward: NDArray, sta
     lags = np.arange(1, horizon + 1)
     seen = np.minimum(lags[None, :], visible[:, None])  # (K, N) lag actually read
     rows = np.arange(ticks)[:, None] + seen
-    feedforward[:ticks] = np.einsum("j,kja->ka", gains.preview, padded[rows])
+    feedforward[:ticks] = np.einsum("j,kja->ka", gains.window, padded[rows])
 
 
 def _closed_loop(gains: PreviewGains) -> tuple[NDArray, NDArray]:
@@ -434,7 +477,7 @@ class PreviewController:
         jerk = (
             -self.gains.integral * self._error_sum
             - self.gains.state @ self._state
-            - self.gains.preview @ window[1:]
+            - self.gains.window @ window[1:]
         )
         self._state = self.gains.A @ self._state + np.outer(self.gains.B, jerk)
         return np.asarray(jerk)
