@@ -174,4 +174,5 @@ class JointAngleEnv(gym.Env[np.int64, np.int64]):
             "goal_deg": self.goal_deg,
             "distance_to_goal": self._distance(),
             "time": self._elapsed * self.step_duration,
+            "changed": self._goal_index != self.state_of(self._goals[0]),
         }

@@ -1,0 +1,1 @@
+"""Figures of zmpq, drawn with matplotlib's Agg backend into PNG files."""
