@@ -35,3 +35,25 @@ def test_paper_rejects_bad_seeds(
     code = main(["paper", "--case", "I", "--out", str(tmp_path), "--quiet", *extra])
     assert code == 2
     assert message in capsys.readouterr().err
+
+
+def test_compare_writes_the_table_and_the_plot(tmp_path: Path, capsys) -> None:
+    argv = ["compare", "--env", "shifting-goal", "--seeds", "3", "--out", str(tmp_path)]
+    assert main([*argv, "--quiet"]) == 0
+    table = pd.read_csv(tmp_path / "shifting-goal-table.csv")
+    assert set(table["metric"]) == {
+        "cumulative_reward",
+        "episodes_to_recover",
+        "never_recovered",
+    }
+    assert {"Q-learning", "forgetting Q", "Dyna-Q+"} <= set(table["method"])
+    assert (table["low"] <= table["estimate"]).all()
+    assert (table["estimate"] <= table["high"]).all()
+    assert (tmp_path / "shifting-goal.png").is_file()
+    assert "Dyna-Q+" in capsys.readouterr().out
+
+
+def test_compare_rejects_an_unknown_environment(capsys) -> None:
+    with pytest.raises(SystemExit):
+        main(["compare", "--env", "maze-of-doom"])
+    assert "shifting-goal" in capsys.readouterr().err

@@ -65,4 +65,6 @@ def proportion_interval(successes: int, count: int, level: float = 0.95) -> Inte
     half = (
         z * math.sqrt(p * (1 - p) / count + z**2 / (4 * count**2)) / (1 + z**2 / count)
     )
-    return Interval(p, max(0.0, centre - half), min(1.0, centre + half), count)
+    # Rounding can put p a hair outside [centre - half, centre + half] at 0 or 1.
+    low, high = min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half))
+    return Interval(p, low, high, count)
