@@ -11,7 +11,7 @@ import pytest
 from zmpq.exceptions import InvalidParameterError
 from zmpq.learning.paper import paper_env, paper_experiment
 from zmpq.learning.runner import RunRecord, train_seeds
-from zmpq.learning.workbooks import write_workbooks
+from zmpq.learning.workbooks import TRANSITION_COLUMNS, write_workbooks
 
 LABELS = ["+0 deg", "+1 deg"]
 
@@ -37,6 +37,7 @@ def test_intermediate_has_one_sheet_of_transitions_per_episode(
     for k in range(6):
         written = sheets[f"episode {k + 1}"]
         expected = steps[steps["episode"] == k].reset_index(drop=True)
+        expected = expected[list(TRANSITION_COLUMNS)]
         pd.testing.assert_frame_equal(written, expected, check_dtype=False)
     assert len(sheets["all seeds"]) == 6
 

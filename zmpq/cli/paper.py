@@ -15,6 +15,7 @@ from zmpq.learning.paper import (
     paper_env,
     paper_experiment,
     seed_summary,
+    shortest_steps,
     summary_statistics,
 )
 from zmpq.learning.runner import train_seeds
@@ -71,13 +72,13 @@ def run(args: argparse.Namespace) -> int:
     )
     out = Path(args.out)
     labels = [f"{a:+g} deg" for a in paper_case(args.case).actions_deg]
-    write_workbooks(
-        records, args.seed, out, labels, paper_env(args.case, setup).angle_of
-    )
+    shortest = shortest_steps(setup)
+    angle_of = paper_env(args.case, setup).angle_of
+    write_workbooks(records, args.seed, out, labels, angle_of, shortest_steps=shortest)
     chosen = next(r for r in records if r.seed == args.seed)
     plot_episodes(chosen.steps, chosen.episodes, out / "episodes.png")
     plot_seed_statistics(episode_statistics(records), out / "seeds.png")
-    table = summary_statistics(seed_summary(records))
+    table = summary_statistics(seed_summary(records, shortest_steps=shortest))
     print(f"case {args.case} ({paper_case(args.case).claim}), {args.seeds} seeds:")
     print(table.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     print(f"written to {out}")

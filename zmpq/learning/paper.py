@@ -109,6 +109,12 @@ def paper_env(name: str, setup: PaperSetup | None = None) -> JointAngleEnv:
     )()
 
 
+def shortest_steps(setup: PaperSetup | None = None) -> int:
+    """Iterations of the shortest path from start to goal (1-degree actions)."""
+    setup = setup if setup is not None else PaperSetup()
+    return round(abs(setup.goal_deg - setup.start_deg))
+
+
 def paper_experiment(
     name: str, episodes: int = 100, setup: PaperSetup | None = None
 ) -> Experiment:
@@ -135,24 +141,30 @@ def episodes_to_learn(reached: np.ndarray) -> float:
     return float(misses[-1] + 1 if misses.size else 0)
 
 
-def seed_summary(records: list[RunRecord], late_episodes: int = 20) -> pd.DataFrame:
+def seed_summary(
+    records: list[RunRecord], late_episodes: int = 20, shortest_steps: int = 10
+) -> pd.DataFrame:
     """One row per seed: how often, how early and for how long the goal is reached.
 
     Columns: ``seed``, ``episodes_reaching``, ``first_reaching_episode``,
-    ``last_reaching_episode`` (NaN: never), ``late_reach_fraction`` (over the
-    last ``late_episodes`` episodes), ``episodes_to_learn`` (first episode from
+    ``last_reaching_episode`` (NaN: never), ``first_shortest_episode`` (first
+    episode reaching the goal in ``shortest_steps`` iterations, the shortest
+    path; NaN: never), ``late_reach_fraction`` (over the last
+    ``late_episodes`` episodes), ``episodes_to_learn`` (first episode from
     which all reach, NaN: never) and ``mean_iterations``.
     """
     rows = []
     for record in records:
         reached = record.episodes["reached_goal"].to_numpy(dtype=bool)
-        hits = np.flatnonzero(reached)
+        shortest = reached & (record.episodes["steps"].to_numpy() <= shortest_steps)
+        hits, direct = np.flatnonzero(reached), np.flatnonzero(shortest)
         rows.append(
             {
                 "seed": record.seed,
                 "episodes_reaching": int(reached.sum()),
                 "first_reaching_episode": float(hits[0]) if hits.size else np.nan,
                 "last_reaching_episode": float(hits[-1]) if hits.size else np.nan,
+                "first_shortest_episode": float(direct[0]) if direct.size else np.nan,
                 "late_reach_fraction": float(reached[-late_episodes:].mean()),
                 "episodes_to_learn": episodes_to_learn(reached),
                 "mean_iterations": float(record.episodes["steps"].mean()),

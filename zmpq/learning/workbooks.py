@@ -30,6 +30,13 @@ from zmpq.recording import WorkbookWriter
 WORKBOOKS = ("intermediate", "final", "iterations")
 """Stems of the three workbooks."""
 
+TRANSITION_COLUMNS = (
+    "step", "state", "action", "next_state", "reward", "random_value", "explored",
+    "epsilon", "time", "distance_to_goal", "terminated", "truncated",
+)  # fmt: skip
+"""Columns of the per-episode sheets of the intermediate workbook (the episode
+is the sheet name)."""
+
 
 def q_table_frame(
     record: RunRecord,
@@ -67,8 +74,17 @@ def write_workbooks(
     out_dir: str | Path,
     action_labels: Sequence[str],
     state_value: Callable[[int], float] | None = None,
+    shortest_steps: int = 10,
 ) -> dict[str, Path]:
     """Write the three workbooks (and CSVs) into ``out_dir``.
+
+    Args:
+        records: The runs of every seed.
+        chosen_seed: The seed whose episodes and Q tables are written.
+        out_dir: Directory of the workbooks.
+        action_labels: Name of each action.
+        state_value: Physical value of a state (e.g. its angle in degrees).
+        shortest_steps: Iterations of the shortest path (for the seed summary).
 
     Returns:
         Path of each workbook by stem.
@@ -81,12 +97,13 @@ def write_workbooks(
         raise InvalidParameterError("seed", chosen_seed, f"one of {sorted(by_seed)}")
     chosen, out = by_seed[chosen_seed], Path(out_dir)
     statistics = episode_statistics(list(records))
-    summary = seed_summary(list(records))
+    summary = seed_summary(list(records), shortest_steps=shortest_steps)
     paths = {stem: out / f"{stem}.xlsx" for stem in WORKBOOKS}
     with WorkbookWriter(paths["intermediate"]) as writer:
         for episode in chosen.episodes["episode"]:
             steps = chosen.steps[chosen.steps["episode"] == episode]
-            writer.write(f"episode {episode + 1}", steps.reset_index(drop=True))
+            transitions = steps[list(TRANSITION_COLUMNS)].reset_index(drop=True)
+            writer.write(f"episode {episode + 1}", transitions)
         writer.write("all seeds", statistics)
     with WorkbookWriter(paths["final"]) as writer:
         writer.write("episodes", _with_policy(chosen, action_labels))
