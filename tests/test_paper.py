@@ -20,6 +20,7 @@ from zmpq.learning.paper import (
     CASES,
     PaperSetup,
     episodes_to_learn,
+    paper_env,
     paper_experiment,
     seed_summary,
 )
@@ -102,3 +103,39 @@ def test_cases_use_the_papers_actions_and_draw_ranges() -> None:
 def test_unknown_case_lists_the_cases() -> None:
     with pytest.raises(UnknownChoiceError, match="I, II, III"):
         paper_experiment("IV")
+
+
+def optimal_actions(gamma: float, case: str = "I") -> np.ndarray:
+    """Value iteration on the case's task, the env replayed as its own model."""
+    env = paper_env(case)
+    n_states, n_actions = int(env.observation_space.n), int(env.action_space.n)
+    model = {}
+    for state in range(n_states - 1):
+        for action in range(n_actions):
+            env.reset(seed=0)
+            for _ in range(state):
+                env.step(n_actions - 1)  # +1 degree
+            next_state, reward, terminated, *_ = env.step(action)
+            model[state, action] = (int(next_state), reward, terminated)
+    values = np.zeros(n_states)
+    for _ in range(200):  # gamma <= 0.6: converged to 1e-44
+        q = np.array(
+            [
+                [r + (0.0 if done else gamma * values[s2]) for s2, r, done in
+                 (model[s, a] for a in range(n_actions))]
+                for s in range(n_states - 1)
+            ]
+        )  # fmt: skip
+        values[:-1] = q.max(axis=1)
+    return q.argmax(axis=1)
+
+
+def test_the_positive_reward_makes_stopping_short_optimal_above_a_discount() -> None:
+    # Staying one degree short forever is worth exp(-alpha) / (1 - gamma)
+    # against 1 for stepping onto the goal: the goal is optimal only for
+    # gamma < 1 - exp(-alpha) = 0.593, hence gamma = 0.5 by default.
+    threshold = 1 - math.exp(-0.9)
+    assert (optimal_actions(PaperSetup().gamma) == 1).all()
+    assert (optimal_actions(threshold - 0.01) == 1).all()
+    above = optimal_actions(threshold + 0.01)
+    assert above[-1] == 0 and (above[:-1] == 1).all()

@@ -49,8 +49,12 @@ def test_final_has_q_matrices_policies_and_totals(
     q = final["q tables"]
     assert list(q.columns) == [
         "episode", "state", "state_value", "Q(+0 deg)", "Q(+1 deg)",
-        "policy_action", "policy_label",
+        "greedy_action", "greedy_label", "policy_action", "policy_label",
     ]  # fmt: skip
+    np.testing.assert_array_equal(
+        q["greedy_action"], record.q_tables.argmax(axis=2).ravel()
+    )
+    np.testing.assert_array_equal(q["policy_action"], record.exploit_policies.ravel())
     last = q[q["episode"] == 5]
     # openpyxl writes 16 significant digits (Excel itself shows 15)
     np.testing.assert_allclose(

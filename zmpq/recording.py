@@ -11,7 +11,8 @@ and renamed into place when the writer closes without error, so an interrupted
 run leaves either the previous files or the complete new ones.
 
 The CSV copy holds one file per frame, ``<workbook stem>/<sheet name>.csv``,
-unsplit.
+unsplit. Floats keep 16 significant digits in the workbook (openpyxl's
+format; Excel itself shows 15) and every digit in the CSV.
 """
 
 from __future__ import annotations

@@ -200,7 +200,7 @@ def compare(
 def format_table(table: pd.DataFrame) -> str:
     """The table with one line per method: ``estimate [low, high]`` per metric."""
     cells = table.assign(
-        text=[f"{e:.3g} [{lo:.3g}, {hi:.3g}]" for e, lo, hi in
+        text=[f"{e:.4g} [{lo:.4g}, {hi:.4g}]" for e, lo, hi in
               zip(table["estimate"], table["low"], table["high"], strict=True)]
     )  # fmt: skip
     wide = cells.pivot(index="method", columns="metric", values="text")

@@ -43,7 +43,11 @@ def q_table_frame(
     action_labels: Sequence[str],
     state_value: Callable[[int], float] | None = None,
 ) -> pd.DataFrame:
-    """Long table of the Q matrix after each episode with the exploit policy.
+    """Long table of the Q matrix after each episode with its policies.
+
+    ``greedy_*`` is the optimal policy of the table (argmax Q, lowest action on
+    ties); ``policy_*`` is what the agent's exploit rule picks (the same for
+    argmax-Q, the most-chosen action for the paper's rule).
 
     Args:
         record: One seed's run.
@@ -62,6 +66,9 @@ def q_table_frame(
     flat = record.q_tables.reshape(-1, n_actions)
     for action, label in enumerate(action_labels):
         frame[f"Q({label})"] = flat[:, action]
+    greedy = flat.argmax(axis=1)
+    frame["greedy_action"] = greedy
+    frame["greedy_label"] = [action_labels[int(a)] for a in greedy]
     policy = record.exploit_policies.reshape(-1)
     frame["policy_action"] = policy
     frame["policy_label"] = [action_labels[int(a)] for a in policy]
