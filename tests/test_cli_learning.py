@@ -50,6 +50,9 @@ def test_compare_writes_the_table_and_the_plot(tmp_path: Path, capsys) -> None:
     assert (table["low"] <= table["estimate"]).all()
     assert (table["estimate"] <= table["high"]).all()
     assert (tmp_path / "shifting-goal.png").is_file()
+    assert (tmp_path / "shifting-goal-curves.png").is_file()
+    curves = pd.read_csv(tmp_path / "shifting-goal-curves.csv")
+    assert (curves.groupby("method")["mean"].diff().dropna() <= 0).all()  # step cost
     assert "Dyna-Q+" in capsys.readouterr().out
 
 

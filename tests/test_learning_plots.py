@@ -8,7 +8,12 @@ import pandas as pd
 
 from zmpq.learning.paper import episode_statistics, paper_experiment
 from zmpq.learning.runner import train
-from zmpq.plots.learning import plot_comparison, plot_episodes, plot_seed_statistics
+from zmpq.plots.learning import (
+    plot_comparison,
+    plot_episodes,
+    plot_reward_curves,
+    plot_seed_statistics,
+)
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -35,11 +40,24 @@ def test_figures_are_png_files(tmp_path: Path) -> None:
             episode_statistics([record]), tmp_path / "sub" / "seeds.png"
         ),
         plot_comparison(table, tmp_path / "compare.png"),
+        plot_reward_curves(
+            pd.DataFrame(
+                {
+                    "method": ["a", "a"],
+                    "step": [1, 2],
+                    "mean": [0.0, 1.0],
+                    "low": [0.0, 0.5],
+                    "high": [0.0, 1.5],
+                }
+            ),
+            tmp_path / "curves.png",
+        ),
     ]
     for path in paths:
         assert path.read_bytes()[:8] == PNG
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "compare.png",
+        "curves.png",
         "episodes.png",
         "sub",
     ]

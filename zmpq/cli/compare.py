@@ -8,7 +8,7 @@ from pathlib import Path
 
 from zmpq.exceptions import InvalidParameterError
 from zmpq.learning.compare import SCENARIOS, compare, format_table
-from zmpq.plots.learning import plot_comparison
+from zmpq.plots.learning import plot_comparison, plot_reward_curves
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     """Run the comparison, write the table (CSV) and plot, print the table."""
     if args.seeds < 1:
         raise InvalidParameterError("seeds", args.seeds, "an integer >= 1")
-    table, runs = compare(
+    result = compare(
         args.env,
         range(args.seeds),
         processes=args.processes,
@@ -41,12 +41,14 @@ def run(args: argparse.Namespace) -> int:
     )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    for frame, stem in ((table, "table"), (runs, "runs")):
+    frames = ((result.table, "table"), (result.runs, "runs"), (result.curves, "curves"))
+    for frame, stem in frames:
         temporary = out / f".{args.env}-{stem}.csv.tmp"
         frame.to_csv(temporary, index=False)
         os.replace(temporary, out / f"{args.env}-{stem}.csv")
-    plot_comparison(table, out / f"{args.env}.png")
+    plot_comparison(result.table, out / f"{args.env}.png")
+    plot_reward_curves(result.curves, out / f"{args.env}-curves.png")
     print(f"{args.env}, {args.seeds} seeds (mean or proportion [95% CI]):")
-    print(format_table(table))
+    print(format_table(result.table))
     print(f"written to {out}")
     return 0

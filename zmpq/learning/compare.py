@@ -27,6 +27,7 @@ from functools import partial
 import gymnasium as gym
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 from zmpq.exceptions import UnknownChoiceError
 from zmpq.learning.agent import AgentSettings
@@ -151,6 +152,35 @@ def run_metrics(
     )
 
 
+def reward_curve(records: list[RunRecord], level: float = 0.95) -> pd.DataFrame:
+    """Cumulative reward against the step index over the run, mean and interval.
+
+    Runs of different lengths are cut to the shortest. Columns: ``step``,
+    ``mean``, ``low``, ``high``.
+    """
+    length = min(len(r.steps) for r in records)
+    cumulative = np.array(
+        [r.steps["reward"].to_numpy()[:length].cumsum() for r in records]
+    )
+    mean = cumulative.mean(axis=0)
+    if len(records) > 1:
+        half = (
+            stats.t.ppf((1 + level) / 2, len(records) - 1)
+            * cumulative.std(axis=0, ddof=1)
+            / np.sqrt(len(records))
+        )
+    else:
+        half = np.zeros(length)
+    return pd.DataFrame(
+        {
+            "step": np.arange(1, length + 1),
+            "mean": mean,
+            "low": mean - half,
+            "high": mean + half,
+        }
+    )
+
+
 def summarise(metrics: pd.DataFrame, method: str) -> list[dict[str, object]]:
     """Rows ``method, metric, estimate, low, high, samples`` of one method."""
     rows = []
@@ -163,6 +193,22 @@ def summarise(metrics: pd.DataFrame, method: str) -> list[dict[str, object]]:
     return rows
 
 
+@dataclass(frozen=True)
+class Comparison:
+    """What :func:`compare` measured.
+
+    Attributes:
+        table: ``method, metric, estimate, low, high, samples``.
+        runs: Per-run metrics of every method (with a ``method`` column).
+        curves: Cumulative reward per step of every method (see
+            :func:`reward_curve`, with a ``method`` column).
+    """
+
+    table: pd.DataFrame
+    runs: pd.DataFrame
+    curves: pd.DataFrame
+
+
 def compare(
     name: str,
     seeds: range | list[int],
@@ -170,16 +216,11 @@ def compare(
     processes: int = 1,
     progress: bool | None = None,
     value_forgetting: float = 0.95,
-) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Run every method on a scenario over ``seeds``.
-
-    Returns:
-        The table (``method, metric, estimate, low, high, samples``) and the
-        per-run metrics of every method (with a ``method`` column).
-    """
+) -> Comparison:
+    """Run every method on a scenario over ``seeds``."""
     task = scenario(name)
     rows: list[dict[str, object]] = []
-    runs = []
+    runs, curves = [], []
     for method, make_agent in methods(task, value_forgetting).items():
         experiment = Experiment(
             task.make_env, make_agent, task.episodes, task.total_steps
@@ -194,7 +235,12 @@ def compare(
         metrics = run_metrics(records, task)
         rows.extend(summarise(metrics, method))
         runs.append(metrics.assign(method=method))
-    return pd.DataFrame(rows), pd.concat(runs, ignore_index=True)
+        curves.append(reward_curve(records).assign(method=method))
+    return Comparison(
+        pd.DataFrame(rows),
+        pd.concat(runs, ignore_index=True),
+        pd.concat(curves, ignore_index=True),
+    )
 
 
 def format_table(table: pd.DataFrame) -> str:

@@ -96,7 +96,7 @@ def _spaces(env: gym.Env) -> tuple[int, int]:
 
 
 def _play_episode(
-    agent: TabularAgent, env: gym.Env, episode: int, seed: int | None, budget: int
+    agent: TabularAgent, env: gym.Env, episode: int, seed: int | None, budget: float
 ) -> list[tuple[Any, ...]]:
     state, _ = env.reset(seed=seed)
     rows: list[tuple[Any, ...]] = []
@@ -141,7 +141,7 @@ def train(experiment: Experiment, seed: int) -> RunRecord:
             break
         budget = min(left, experiment.max_episode_steps or math.inf)
         episode_rows = _play_episode(
-            agent, env, episode, seed if episode == 0 else None, int(min(budget, 2**62))
+            agent, env, episode, seed if episode == 0 else None, budget
         )
         rows.extend(episode_rows)
         left -= len(episode_rows)

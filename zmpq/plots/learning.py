@@ -85,6 +85,22 @@ def plot_comparison(table: pd.DataFrame, path: str | Path) -> Path:
     return _save(figure, path)
 
 
+def plot_reward_curves(curves: pd.DataFrame, path: str | Path) -> Path:
+    """Cumulative reward against steps, one line and 95% band per method.
+
+    ``curves`` has columns ``method``, ``step``, ``mean``, ``low``, ``high``.
+    """
+    figure, axis = plt.subplots(figsize=(9, 5.5))
+    for method, curve in curves.groupby("method", sort=False):
+        axis.plot(curve["step"], curve["mean"], label=str(method))
+        axis.fill_between(curve["step"], curve["low"], curve["high"], alpha=0.2)
+    axis.set_xlabel("time steps")
+    axis.set_ylabel("cumulative reward")
+    axis.legend()
+    figure.tight_layout()
+    return _save(figure, path)
+
+
 def _save(figure: plt.Figure, path: str | Path) -> Path:
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
