@@ -1,7 +1,8 @@
 """Benchmark: 100 episodes of 200 steps written to the paper's three workbooks.
 
-Target: at most 3 s for the three workbooks and their CSVs (one chosen seed,
-plus statistics over 30 seeds). Prints a table with a pass/fail word.
+Target: at most 3 s (wall time) for the three workbooks and their CSVs (one
+chosen seed, plus statistics over 30 seeds). Prints a table with a pass/fail
+word; the CPU time is printed too, since a loaded machine inflates wall time.
 """
 
 from __future__ import annotations
@@ -44,22 +45,21 @@ def synthetic_record(seed: int) -> RunRecord:
     }
     steps = pd.DataFrame(columns)[list(STEP_COLUMNS)]
     q_tables = rng.random((EPISODES, STATES, 2))
-    return RunRecord(
-        seed, steps, episode_table(steps), q_tables, q_tables.argmax(axis=2)
-    )
+    return RunRecord(seed, steps, episode_table(steps), q_tables, q_tables.argmax(axis=2))
 
 
 def main() -> int:
     records = [synthetic_record(seed) for seed in range(SEEDS)]
     with tempfile.TemporaryDirectory() as out:
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         paths = write_workbooks(records, 0, out, ["+0 deg", "+1 deg"], float)
         elapsed = time.perf_counter() - start
+        cpu = time.process_time() - start_cpu
         sizes = {stem: Path(path).stat().st_size / 1e6 for stem, path in paths.items()}
     verdict = "PASS" if elapsed <= TARGET_S else "FAIL"
-    print(f"{'benchmark':<46} {'measured':>9} {'target':>8}  result")
+    print(f"{'benchmark':<46} {'wall':>8} {'cpu':>8} {'target':>8}  result")
     print(f"{f'{EPISODES} episodes x {STEPS} steps, 3 workbooks + CSV':<46} "
-          f"{elapsed:>8.2f}s {TARGET_S:>7.1f}s  {verdict}")  # fmt: skip
+          f"{elapsed:>7.2f}s {cpu:>7.2f}s {TARGET_S:>7.1f}s  {verdict}")  # fmt: skip
     for stem, size in sizes.items():
         print(f"  {stem + '.xlsx':<44} {size:>7.2f}MB")
     return 0 if verdict == "PASS" else 1

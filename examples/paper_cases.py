@@ -22,9 +22,7 @@ EPISODES, SEEDS = 30, 3
 def main() -> None:
     """Train, write and read back the workbooks of every case."""
     for name, case in CASES.items():
-        records = train_seeds(
-            paper_experiment(name, EPISODES), range(SEEDS), progress=False
-        )
+        records = train_seeds(paper_experiment(name, EPISODES), range(SEEDS), progress=False)
         labels = [f"{a:+g} deg" for a in case.actions_deg]
         out = Path("out") / "paper_cases" / name
         paths = write_workbooks(records, 0, out, labels, paper_env(name).angle_of)

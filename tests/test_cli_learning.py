@@ -29,9 +29,7 @@ def test_paper_writes_workbooks_csvs_and_plots(tmp_path: Path, capsys) -> None:
         (["--seeds", "0"], "`seeds`"),
     ],
 )
-def test_paper_rejects_bad_seeds(
-    tmp_path: Path, capsys, extra: list, message: str
-) -> None:
+def test_paper_rejects_bad_seeds(tmp_path: Path, capsys, extra: list, message: str) -> None:
     code = main(["paper", "--case", "I", "--out", str(tmp_path), "--quiet", *extra])
     assert code == 2
     assert message in capsys.readouterr().err

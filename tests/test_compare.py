@@ -54,11 +54,7 @@ def test_reward_curve_is_the_mean_cumulative_reward_with_a_t_interval() -> None:
     b = RunRecord(1, pd.DataFrame({"reward": [0.0, 0.0, 1.0]}), None, None, None)  # type: ignore[arg-type]
     curve = reward_curve([a, b])
     np.testing.assert_allclose(curve["mean"], [0.5, 0.5, 1.5])  # cut to 3 steps
-    half = (
-        stats.t.ppf(0.975, 1)
-        * np.std([[1, 1, 2], [0, 0, 1]], axis=0, ddof=1)
-        / np.sqrt(2)
-    )
+    half = stats.t.ppf(0.975, 1) * np.std([[1, 1, 2], [0, 0, 1]], axis=0, ddof=1) / np.sqrt(2)
     np.testing.assert_allclose(curve["high"] - curve["mean"], half)
 
 

@@ -19,17 +19,13 @@ def test_without_planning_it_is_q_learning_bit_for_bit() -> None:
     settings = AgentSettings(epsilon=0.3)
     dyna = DynaQPlus(11, 2, settings, seed=4, planning_steps=0)
     plain = QLearning(11, 2, settings, seed=4)
-    assert play(dyna, JointAngleEnv(), 30, seed=4) == play(
-        plain, JointAngleEnv(), 30, seed=4
-    )
+    assert play(dyna, JointAngleEnv(), 30, seed=4) == play(plain, JointAngleEnv(), 30, seed=4)
     assert np.array_equal(dyna.q_table, plain.q_table)
 
 
 def test_planning_replays_the_model_by_hand() -> None:
     lr = 0.5
-    agent = DynaQPlus(
-        2, 1, AgentSettings(learning_rate=lr), planning_steps=2, kappa=0.0
-    )
+    agent = DynaQPlus(2, 1, AgentSettings(learning_rate=lr), planning_steps=2, kappa=0.0)
     agent.update(Transition(0, 0, 1.0, 1, True))
     q = lr * 1.0  # the real step
     for _ in range(2):  # the only known pair is replayed twice
@@ -68,18 +64,12 @@ def test_dyna_q_plus_recovers_in_the_blocking_maze_and_beats_dyna_q() -> None:
     assert plus["cumulative_reward"]["low"] > dyna["cumulative_reward"]["high"]
 
 
-@pytest.mark.parametrize(
-    ("name", "value"), [("planning_steps", -1), ("planning_steps", 1.5)]
-)
+@pytest.mark.parametrize(("name", "value"), [("planning_steps", -1), ("planning_steps", 1.5)])
 def test_bad_planning_steps_are_rejected(name: str, value: float) -> None:
-    with pytest.raises(
-        InvalidParameterError, match="`planning_steps` must be an integer"
-    ):
+    with pytest.raises(InvalidParameterError, match="`planning_steps` must be an integer"):
         DynaQPlus(2, 2, planning_steps=value)  # type: ignore[arg-type]
 
 
 def test_negative_kappa_is_rejected() -> None:
-    with pytest.raises(
-        InvalidParameterError, match="`kappa` must be a finite number >= 0"
-    ):
+    with pytest.raises(InvalidParameterError, match="`kappa` must be a finite number >= 0"):
         DynaQPlus(2, 2, kappa=-0.1)

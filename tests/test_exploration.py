@@ -28,8 +28,7 @@ def test_epsilon_greedy_explores_with_probability_epsilon() -> None:
     q_row, counts = np.array([0.0, 1.0, 0.0]), np.zeros(3, dtype=np.int64)
     n, epsilon = 20_000, 0.3
     choices = [
-        select_action(Exploration.epsilon_greedy(), q_row, counts, epsilon, rng)
-        for _ in range(n)
+        select_action(Exploration.epsilon_greedy(), q_row, counts, epsilon, rng) for _ in range(n)
     ]
     explored = np.mean([c.explored for c in choices])
     sigma = np.sqrt(epsilon * (1 - epsilon) / n)
@@ -76,9 +75,7 @@ def test_a_unique_maximum_consumes_no_random_numbers() -> None:
     assert rng.random() == reference.random()
 
 
-@pytest.mark.parametrize(
-    "draw_range", [(0.6, 0.4), (-0.1, 0.5), (0.2, 1.5), (0.3, 0.3)]
-)
+@pytest.mark.parametrize("draw_range", [(0.6, 0.4), (-0.1, 0.5), (0.2, 1.5), (0.3, 0.3)])
 def test_bad_draw_range_is_rejected(draw_range: tuple[float, float]) -> None:
     with pytest.raises(InvalidParameterError, match="draw_range"):
         Exploration(draw_range=draw_range)

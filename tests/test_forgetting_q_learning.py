@@ -17,9 +17,7 @@ def test_factor_one_is_plain_q_learning_bit_for_bit(actions_deg: tuple) -> None:
         JointAngleEnv(actions_deg=actions_deg),
         JointAngleEnv(actions_deg=actions_deg),
     )
-    forgetting = ForgettingQLearning(
-        11, 2, PAPER_SETTINGS, seed=7, value_forgetting=1.0
-    )
+    forgetting = ForgettingQLearning(11, 2, PAPER_SETTINGS, seed=7, value_forgetting=1.0)
     plain = QLearning(11, 2, PAPER_SETTINGS, seed=7)
     lengths_f = play(forgetting, env_a, episodes=60, seed=7)
     lengths_p = play(plain, env_b, episodes=60, seed=7)
@@ -32,9 +30,7 @@ def test_factor_one_is_plain_q_learning_bit_for_bit(actions_deg: tuple) -> None:
 
 def test_unvisited_pairs_decay_towards_the_default_visited_ones_do_not() -> None:
     factor, default, lr = 0.5, 0.2, PAPER_SETTINGS.learning_rate
-    agent = ForgettingQLearning(
-        2, 2, seed=0, value_forgetting=factor, forgetting_default=default
-    )
+    agent = ForgettingQLearning(2, 2, seed=0, value_forgetting=factor, forgetting_default=default)
     agent.update(Transition(0, 0, 1.0, 1, True))
     agent.update(Transition(0, 1, 2.0, 1, True))
     agent.end_episode()  # all of state 1 is unvisited: 0 -> default + f (0 - default)
@@ -45,16 +41,12 @@ def test_unvisited_pairs_decay_towards_the_default_visited_ones_do_not() -> None
     q00 = default + factor * (lr * 1.0 - default)
     q01 = lr * 2.0 + lr * (2.0 - lr * 2.0)
     q1 = default + factor * (default * (1 - factor) - default)
-    np.testing.assert_allclose(
-        agent.q_table, [[q00, q01], [q1, q1]], rtol=0, atol=1e-15
-    )
+    np.testing.assert_allclose(agent.q_table, [[q00, q01], [q1, q1]], rtol=0, atol=1e-15)
 
 
 def test_repeated_forgetting_is_geometric() -> None:
     factor, default = 0.9, -1.0
-    agent = ForgettingQLearning(
-        1, 1, value_forgetting=factor, forgetting_default=default
-    )
+    agent = ForgettingQLearning(1, 1, value_forgetting=factor, forgetting_default=default)
     agent.update(Transition(0, 0, 3.0, 0, True))
     agent.end_episode()  # visited in this episode: kept
     start = agent.q_table[0, 0]
@@ -81,7 +73,5 @@ def test_bad_forgetting_factor_is_rejected(factor: float) -> None:
 
 
 def test_bad_forgetting_default_is_rejected() -> None:
-    with pytest.raises(
-        InvalidParameterError, match="`forgetting_default` must be a finite"
-    ):
+    with pytest.raises(InvalidParameterError, match="`forgetting_default` must be a finite"):
         ForgettingQLearning(2, 2, forgetting_default=float("inf"))

@@ -18,9 +18,7 @@ from zmpq.learning.envs import JointAngleEnv
     [
         JointAngleEnv(),
         JointAngleEnv(actions_deg=(-1.0, 1.0), reward="step-cost"),
-        JointAngleEnv(
-            goal_change_episode=2, new_goal_deg=-5.0, actions_deg=(-1.0, 1.0)
-        ),
+        JointAngleEnv(goal_change_episode=2, new_goal_deg=-5.0, actions_deg=(-1.0, 1.0)),
     ],
 )
 def test_passes_the_gymnasium_env_checker(env: JointAngleEnv) -> None:
@@ -79,9 +77,7 @@ def test_step_cost_reward_counts_steps() -> None:
 
 
 def test_goal_changes_at_the_given_episode() -> None:
-    env = JointAngleEnv(
-        start_deg=10.0, goal_deg=20.0, goal_change_episode=3, new_goal_deg=0.0
-    )
+    env = JointAngleEnv(start_deg=10.0, goal_deg=20.0, goal_change_episode=3, new_goal_deg=0.0)
     goals = []
     for _ in range(5):
         goals.append(env.reset()[1]["goal_deg"])

@@ -36,9 +36,7 @@ def test_figures_are_png_files(tmp_path: Path) -> None:
     )
     paths = [
         plot_episodes(record.steps, record.episodes, tmp_path / "episodes.png"),
-        plot_seed_statistics(
-            episode_statistics([record]), tmp_path / "sub" / "seeds.png"
-        ),
+        plot_seed_statistics(episode_statistics([record]), tmp_path / "sub" / "seeds.png"),
         plot_comparison(table, tmp_path / "compare.png"),
         plot_reward_curves(
             pd.DataFrame(

@@ -39,9 +39,7 @@ def test_blocking_maze_blocks_the_short_path_after_1000_steps() -> None:
 
 def test_shortcut_maze_opens_a_shorter_path_after_3000_steps() -> None:
     maze = shortcut_maze()
-    assert maze.shortest_path_length() == manhattan(START, (3, 0)) + manhattan(
-        (3, 0), GOAL
-    )
+    assert maze.shortest_path_length() == manhattan(START, (3, 0)) + manhattan((3, 0), GOAL)
     assert maze.shortest_path_length(after_change=True) == manhattan(START, GOAL)
     assert maze.walls == {(3, col) for col in range(1, 9)}
     assert maze.change_at_step == 3000

@@ -53,9 +53,7 @@ def test_case_two_livelocks_on_the_zero_action_once_exploration_dies() -> None:
         steps = record.steps[record.steps["episode"] >= silent]
         assert not steps["explored"].any()
         tail = steps.groupby("episode").tail(100)  # stuck: the 0-degree action only
-        assert (tail["action"] == 0).all() and (
-            tail["state"] == tail["next_state"]
-        ).all()
+        assert (tail["action"] == 0).all() and (tail["state"] == tail["next_state"]).all()
 
 
 def test_the_other_reading_of_epsilon_does_not_livelock_in_case_two() -> None:

@@ -56,9 +56,7 @@ def test_records_are_consistent_with_each_other() -> None:
     for _, group in steps.groupby("episode"):
         assert list(group["step"]) == list(range(len(group)))
         # each step starts where the previous one ended
-        assert (
-            group["state"].to_numpy()[1:] == group["next_state"].to_numpy()[:-1]
-        ).all()
+        assert (group["state"].to_numpy()[1:] == group["next_state"].to_numpy()[:-1]).all()
         assert group["terminated"].iloc[-1] or group["truncated"].iloc[-1]
     reached = episodes["reached_goal"].to_numpy()
     assert (episodes.loc[reached, "final_distance_to_goal"] == 0).all()

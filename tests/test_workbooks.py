@@ -42,18 +42,14 @@ def test_intermediate_has_one_sheet_of_transitions_per_episode(
     assert len(sheets["all seeds"]) == 6
 
 
-def test_final_has_q_matrices_policies_and_totals(
-    books: dict, records: list[RunRecord]
-) -> None:
+def test_final_has_q_matrices_policies_and_totals(books: dict, records: list[RunRecord]) -> None:
     final, record = books["final"], records[1]
     q = final["q tables"]
     assert list(q.columns) == [
         "episode", "state", "state_value", "Q(+0 deg)", "Q(+1 deg)",
         "greedy_action", "greedy_label", "policy_action", "policy_label",
     ]  # fmt: skip
-    np.testing.assert_array_equal(
-        q["greedy_action"], record.q_tables.argmax(axis=2).ravel()
-    )
+    np.testing.assert_array_equal(q["greedy_action"], record.q_tables.argmax(axis=2).ravel())
     np.testing.assert_array_equal(q["policy_action"], record.exploit_policies.ravel())
     last = q[q["episode"] == 5]
     # openpyxl writes 16 significant digits (Excel itself shows 15)
@@ -62,12 +58,8 @@ def test_final_has_q_matrices_policies_and_totals(
     )
     np.testing.assert_array_equal(last["state_value"], np.arange(11.0))
     episodes = final["episodes"]
-    np.testing.assert_allclose(
-        episodes["total_reward"], record.episodes["total_reward"]
-    )
-    np.testing.assert_allclose(
-        episodes["mean_random_value"], record.episodes["mean_random_value"]
-    )
+    np.testing.assert_allclose(episodes["total_reward"], record.episodes["total_reward"])
+    np.testing.assert_allclose(episodes["mean_random_value"], record.episodes["mean_random_value"])
     assert episodes["policy"].iloc[0].split(" ")[0] in {"+0", "+1"}
 
 
@@ -85,10 +77,6 @@ def test_iterations_has_iterations_durations_and_seed_statistics(
     assert list(iterations["seeds"]["seed"]) == [0, 1, 2]
 
 
-def test_unknown_chosen_seed_is_rejected(
-    records: list[RunRecord], tmp_path: Path
-) -> None:
-    with pytest.raises(
-        InvalidParameterError, match=r"`seed` must be one of \[0, 1, 2\]"
-    ):
+def test_unknown_chosen_seed_is_rejected(records: list[RunRecord], tmp_path: Path) -> None:
+    with pytest.raises(InvalidParameterError, match=r"`seed` must be one of \[0, 1, 2\]"):
         write_workbooks(records, 7, tmp_path, LABELS)

@@ -87,9 +87,7 @@ class WorkbookWriter:
         self, path: str | Path, *, csv: bool = True, max_rows: int = EXCEL_MAX_ROWS
     ) -> None:
         if not 2 <= max_rows <= EXCEL_MAX_ROWS:
-            raise InvalidParameterError(
-                "max_rows", max_rows, f"in [2, {EXCEL_MAX_ROWS}]"
-            )
+            raise InvalidParameterError("max_rows", max_rows, f"in [2, {EXCEL_MAX_ROWS}]")
         self.path = Path(path)
         self.csv_dir = self.path.with_suffix("") if csv else None
         self.max_rows = max_rows
@@ -133,9 +131,7 @@ class WorkbookWriter:
         values = frame.astype(object).to_numpy()
         written = []
         for part, start in enumerate(range(0, max(len(frame), 1), per_sheet), start=1):
-            title = (
-                base if part == 1 else sheet_name(f"{base} p{part}", self.sheet_names)
-            )
+            title = base if part == 1 else sheet_name(f"{base} p{part}", self.sheet_names)
             sheet = self._book.create_sheet(title)
             for row in header:
                 sheet.append(row)

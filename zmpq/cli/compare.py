@@ -18,9 +18,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="compare forgetting Q-learning with baselines on a changing task",
     )
     parser.add_argument("--env", required=True, choices=sorted(SCENARIOS))
-    parser.add_argument(
-        "--seeds", type=int, default=30, help="number of seeds (0..N-1)"
-    )
+    parser.add_argument("--seeds", type=int, default=30, help="number of seeds (0..N-1)")
     parser.add_argument("--out", type=Path, default=Path("out/compare"))
     parser.add_argument("--value-forgetting", type=float, default=0.95)
     parser.add_argument("--processes", type=int, default=2)

@@ -30,9 +30,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--case", required=True, choices=sorted(CASES))
     parser.add_argument("--episodes", type=int, default=100)
-    parser.add_argument(
-        "--seeds", type=int, default=30, help="number of seeds (0..N-1)"
-    )
+    parser.add_argument("--seeds", type=int, default=30, help="number of seeds (0..N-1)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the workbooks")
     parser.add_argument("--out", type=Path, default=Path("out/paper"))
     parser.add_argument("--reading", choices=READINGS, default=PaperSetup.reading)
@@ -40,9 +38,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--gamma", type=float, default=PaperSetup.gamma)
     parser.add_argument("--goal", type=float, default=PaperSetup.goal_deg, help="deg")
     parser.add_argument("--max-steps", type=int, default=PaperSetup.max_steps)
-    parser.add_argument(
-        "--value-forgetting", type=float, default=PaperSetup.value_forgetting
-    )
+    parser.add_argument("--value-forgetting", type=float, default=PaperSetup.value_forgetting)
     parser.add_argument("--processes", type=int, default=2)
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(run=run)

@@ -26,12 +26,9 @@ from zmpq.validation import in_range
 class Transition(NamedTuple):
     """One step of experience.
 
-    Attributes:
-        state: State index before the step.
-        action: Action index taken.
-        reward: Reward received.
-        next_state: State index after the step.
-        terminated: Whether ``next_state`` is terminal (no bootstrapping from it).
+    Fields: ``state`` (state index before the step), ``action`` (action index
+    taken), ``reward``, ``next_state`` (state index after the step) and
+    ``terminated`` (whether ``next_state`` is terminal: no bootstrapping from it).
     """
 
     state: int
@@ -179,8 +176,6 @@ class TabularAgent(ABC):
         state, action, reward, next_state, terminated = transition
         if not math.isfinite(reward):
             raise InvalidParameterError("reward", reward, "a finite number")
-        bootstrap = (
-            0.0 if terminated else self._settings.gamma * self._q[next_state].max()
-        )
+        bootstrap = 0.0 if terminated else self._settings.gamma * self._q[next_state].max()
         error = reward + bootstrap - self._q[state, action]
         self._q[state, action] += self._settings.learning_rate * error

@@ -107,9 +107,7 @@ def scenario(name: str) -> Scenario:
 
 def methods(task: Scenario, value_forgetting: float = 0.95) -> dict[str, AgentFactory]:
     """Agent factories of the compared methods, by name."""
-    fixed = AgentSettings(
-        learning_rate=task.learning_rate, gamma=task.gamma, epsilon=FIXED_EPSILON
-    )
+    fixed = AgentSettings(learning_rate=task.learning_rate, gamma=task.gamma, epsilon=FIXED_EPSILON)
     schedule = replace(fixed, epsilon=0.5, epsilon_decay=0.98)
     forgetting = partial(ForgettingQLearning, value_forgetting=value_forgetting)
     dyna = partial(DynaQPlus, settings=fixed, planning_steps=task.planning_steps)
@@ -159,9 +157,7 @@ def reward_curve(records: list[RunRecord], level: float = 0.95) -> pd.DataFrame:
     ``mean``, ``low``, ``high``.
     """
     length = min(len(r.steps) for r in records)
-    cumulative = np.array(
-        [r.steps["reward"].to_numpy()[:length].cumsum() for r in records]
-    )
+    cumulative = np.array([r.steps["reward"].to_numpy()[:length].cumsum() for r in records])
     mean = cumulative.mean(axis=0)
     if len(records) > 1:
         half = (
@@ -222,9 +218,7 @@ def compare(
     rows: list[dict[str, object]] = []
     runs, curves = [], []
     for method, make_agent in methods(task, value_forgetting).items():
-        experiment = Experiment(
-            task.make_env, make_agent, task.episodes, task.total_steps
-        )
+        experiment = Experiment(task.make_env, make_agent, task.episodes, task.total_steps)
         records = train_seeds(
             experiment,
             seeds,

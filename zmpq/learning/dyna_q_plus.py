@@ -48,13 +48,9 @@ class DynaQPlus(TabularAgent):
     ) -> None:
         super().__init__(n_states, n_actions, settings, seed)
         if isinstance(planning_steps, bool) or not isinstance(planning_steps, int):
-            raise InvalidParameterError(
-                "planning_steps", planning_steps, "an integer >= 0"
-            )
+            raise InvalidParameterError("planning_steps", planning_steps, "an integer >= 0")
         if planning_steps < 0:
-            raise InvalidParameterError(
-                "planning_steps", planning_steps, "an integer >= 0"
-            )
+            raise InvalidParameterError("planning_steps", planning_steps, "an integer >= 0")
         if not finite("kappa", kappa) >= 0.0:
             raise InvalidParameterError("kappa", kappa, "a finite number >= 0")
         self._planning_steps = planning_steps
@@ -102,16 +98,12 @@ class DynaQPlus(TabularAgent):
 
     def _simulated_transition(self) -> Transition:
         if self._kappa == 0.0:
-            state, action = self._known_pairs[
-                self._rng.integers(len(self._known_pairs))
-            ]
+            state, action = self._known_pairs[self._rng.integers(len(self._known_pairs))]
             bonus = 0.0
         else:
             state = self._known_states[self._rng.integers(len(self._known_states))]
             action = int(self._rng.integers(self._q.shape[1]))
-            bonus = self._kappa * math.sqrt(
-                self._time - self._last_tried[state, action]
-            )
+            bonus = self._kappa * math.sqrt(self._time - self._last_tried[state, action])
         return Transition(
             state,
             action,

@@ -86,10 +86,9 @@ class Exploration:
 class Choice(NamedTuple):
     """An action selected by an agent.
 
-    Attributes:
-        action: Index of the action.
-        draw: The random number compared with epsilon.
-        explored: Whether the action was drawn at random.
+    Fields: ``action`` (index of the action), ``draw`` (the random number
+    compared with epsilon) and ``explored`` (whether the action was drawn at
+    random).
     """
 
     action: int

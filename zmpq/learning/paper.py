@@ -104,9 +104,7 @@ def _env_factory(case: PaperCase, setup: PaperSetup) -> partial[JointAngleEnv]:
 
 def paper_env(name: str, setup: PaperSetup | None = None) -> JointAngleEnv:
     """The joint-angle task of one case."""
-    return _env_factory(
-        paper_case(name), setup if setup is not None else PaperSetup()
-    )()
+    return _env_factory(paper_case(name), setup if setup is not None else PaperSetup())()
 
 
 def shortest_steps(setup: PaperSetup | None = None) -> int:
@@ -115,9 +113,7 @@ def shortest_steps(setup: PaperSetup | None = None) -> int:
     return round(abs(setup.goal_deg - setup.start_deg))
 
 
-def paper_experiment(
-    name: str, episodes: int = 100, setup: PaperSetup | None = None
-) -> Experiment:
+def paper_experiment(name: str, episodes: int = 100, setup: PaperSetup | None = None) -> Experiment:
     """The experiment of one case: the joint-angle task and forgetting Q-learning."""
     case, setup = paper_case(name), setup if setup is not None else PaperSetup()
     exploration = Exploration(case.draw_range, setup.reading, setup.exploit)

@@ -106,9 +106,7 @@ def _play_episode(
         choice = agent.select_action(int(state))
         next_state, reward, terminated, truncated, info = env.step(choice.action)
         agent.update(
-            Transition(
-                int(state), choice.action, float(reward), int(next_state), terminated
-            )
+            Transition(int(state), choice.action, float(reward), int(next_state), terminated)
         )
         truncated = truncated or len(rows) + 1 >= budget
         time, distance = (
@@ -140,17 +138,13 @@ def train(experiment: Experiment, seed: int) -> RunRecord:
         if left <= 0:
             break
         budget = min(left, experiment.max_episode_steps or math.inf)
-        episode_rows = _play_episode(
-            agent, env, episode, seed if episode == 0 else None, budget
-        )
+        episode_rows = _play_episode(agent, env, episode, seed if episode == 0 else None, budget)
         rows.extend(episode_rows)
         left -= len(episode_rows)
         q_tables.append(agent.q_table)
         policies.append(agent.exploit_policy())
     steps = pd.DataFrame(rows, columns=list(STEP_COLUMNS))
-    return RunRecord(
-        seed, steps, episode_table(steps), np.array(q_tables), np.array(policies)
-    )
+    return RunRecord(seed, steps, episode_table(steps), np.array(q_tables), np.array(policies))
 
 
 def episode_table(steps: pd.DataFrame) -> pd.DataFrame:

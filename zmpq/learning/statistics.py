@@ -15,11 +15,8 @@ from zmpq.validation import in_range
 class Interval(NamedTuple):
     """An estimate with its confidence interval.
 
-    Attributes:
-        estimate: Sample mean (or proportion).
-        low: Lower bound.
-        high: Upper bound.
-        samples: Number of samples.
+    Fields: ``estimate`` (sample mean or proportion), ``low`` and ``high`` (the
+    bounds) and ``samples`` (number of samples).
     """
 
     estimate: float
@@ -41,11 +38,7 @@ def mean_interval(values: ArrayLike, level: float = 0.95) -> Interval:
     mean = float(data.mean())
     if data.size == 1 or np.all(data == data[0]):
         return Interval(mean, mean, mean, int(data.size))
-    half = (
-        stats.t.ppf((1 + level) / 2, data.size - 1)
-        * data.std(ddof=1)
-        / math.sqrt(data.size)
-    )
+    half = stats.t.ppf((1 + level) / 2, data.size - 1) * data.std(ddof=1) / math.sqrt(data.size)
     return Interval(mean, mean - half, mean + half, int(data.size))
 
 
@@ -62,9 +55,7 @@ def proportion_interval(successes: int, count: int, level: float = 0.95) -> Inte
     z = float(stats.norm.ppf((1 + level) / 2))
     p = successes / count
     centre = (p + z**2 / (2 * count)) / (1 + z**2 / count)
-    half = (
-        z * math.sqrt(p * (1 - p) / count + z**2 / (4 * count**2)) / (1 + z**2 / count)
-    )
+    half = z * math.sqrt(p * (1 - p) / count + z**2 / (4 * count**2)) / (1 + z**2 / count)
     # Rounding can put p a hair outside [centre - half, centre + half] at 0 or 1.
     low, high = min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half))
     return Interval(p, low, high, count)

@@ -12,9 +12,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 
-def plot_episodes(
-    steps: pd.DataFrame, episodes: pd.DataFrame, path: str | Path
-) -> Path:
+def plot_episodes(steps: pd.DataFrame, episodes: pd.DataFrame, path: str | Path) -> Path:
     """The paper's per-episode plots of one run, as one PNG.
 
     Panels: start and final state, the random values (dots) and their mean,
@@ -23,9 +21,7 @@ def plot_episodes(
     figure, axes = plt.subplots(3, 2, figsize=(11, 9), sharex=True)
     number = episodes["episode"] + 1
     axes[0, 0].plot(number, episodes["start_state"], "o-", ms=3, label="start state")
-    axes[0, 0].plot(
-        number, episodes["final_state"], "s-", ms=3, label="next (final) state"
-    )
+    axes[0, 0].plot(number, episodes["final_state"], "s-", ms=3, label="next (final) state")
     axes[0, 0].set_ylabel("state")
     axes[0, 0].legend()
     axes[0, 1].plot(steps["episode"] + 1, steps["random_value"], ".", ms=1, alpha=0.3)
@@ -52,9 +48,7 @@ def plot_seed_statistics(statistics: pd.DataFrame, path: str | Path) -> Path:
     figure, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
     number = statistics["episode"] + 1
     top.plot(number, statistics["reach_fraction"], "o-", ms=3)
-    top.fill_between(
-        number, statistics["reach_low"], statistics["reach_high"], alpha=0.3
-    )
+    top.fill_between(number, statistics["reach_low"], statistics["reach_high"], alpha=0.3)
     top.set_ylabel("fraction of seeds reaching the goal")
     bottom.plot(number, statistics["mean_iterations"], "o-", ms=3)
     bottom.fill_between(
@@ -72,9 +66,7 @@ def plot_comparison(table: pd.DataFrame, path: str | Path) -> Path:
     ``table`` has columns ``method``, ``metric``, ``estimate``, ``low``, ``high``.
     """
     metrics = list(dict.fromkeys(table["metric"]))
-    figure, axes = plt.subplots(
-        1, len(metrics), figsize=(4.5 * len(metrics), 4.5), squeeze=False
-    )
+    figure, axes = plt.subplots(1, len(metrics), figsize=(4.5 * len(metrics), 4.5), squeeze=False)
     for axis, metric in zip(axes[0], metrics, strict=True):
         rows = table[table["metric"] == metric]
         errors = [rows["estimate"] - rows["low"], rows["high"] - rows["estimate"]]

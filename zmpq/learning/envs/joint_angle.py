@@ -81,16 +81,12 @@ class JointAngleEnv(gym.Env[np.int64, np.int64]):
             self._goals += (finite("new_goal_deg", new_goal_deg),)
         self._moves = tuple(self._grid_steps("actions_deg", a) for a in actions_deg)
         if not self._moves:
-            raise InvalidParameterError(
-                "actions_deg", actions_deg, "at least one action"
-            )
+            raise InvalidParameterError("actions_deg", actions_deg, "at least one action")
         angles = (self._start, *self._goals)
         self._low = min(angles)
         for goal in self._goals:
             if self._grid_steps("goal_deg", goal - self._start) == 0:
-                raise InvalidParameterError(
-                    "goal_deg", goal, "different from start_deg"
-                )
+                raise InvalidParameterError("goal_deg", goal, "different from start_deg")
         n_states = self._grid_steps("goal_deg", max(angles) - self._low) + 1
         self.reward_kind = reward
         self.alpha = positive("alpha", alpha)
@@ -133,18 +129,13 @@ class JointAngleEnv(gym.Env[np.int64, np.int64]):
         """Start an episode at the start angle (the task is deterministic)."""
         super().reset(seed=seed)
         self._episode += 1
-        changed = (
-            self.goal_change_episode is not None
-            and self._episode >= self.goal_change_episode
-        )
+        changed = self.goal_change_episode is not None and self._episode >= self.goal_change_episode
         self._goal_index = self.state_of(self._goals[1] if changed else self._goals[0])
         self._index = self.state_of(self._start)
         self._elapsed = 0
         return np.int64(self._index), self._info()
 
-    def step(
-        self, action: np.int64 | int
-    ) -> tuple[np.int64, float, bool, bool, dict[str, Any]]:
+    def step(self, action: np.int64 | int) -> tuple[np.int64, float, bool, bool, dict[str, Any]]:
         """Move the angle by the action's increment, clipped to the grid."""
         move = self._moves[int(action)]
         last = self._n_states - 1

@@ -67,9 +67,7 @@ class GridMaze(gym.Env[np.int64, np.int64]):
             self._layouts += (frozenset(walls_after),)
         for layout in self._layouts:
             if start in layout or goal in layout:
-                raise InvalidParameterError(
-                    "walls", sorted(layout), "free of start/goal"
-                )
+                raise InvalidParameterError("walls", sorted(layout), "free of start/goal")
         self.change_at_step = change_at_step
         self.max_steps = max_steps
         self.observation_space = gym.spaces.Discrete(rows * cols)
@@ -82,9 +80,7 @@ class GridMaze(gym.Env[np.int64, np.int64]):
     @property
     def changed(self) -> bool:
         """Whether the walls have changed."""
-        return (
-            self.change_at_step is not None and self._total_steps >= self.change_at_step
-        )
+        return self.change_at_step is not None and self._total_steps >= self.change_at_step
 
     @property
     def walls(self) -> frozenset[Cell]:
@@ -126,18 +122,14 @@ class GridMaze(gym.Env[np.int64, np.int64]):
         self._elapsed = 0
         return np.int64(self.state_of(self._cell)), self._info()
 
-    def step(
-        self, action: np.int64 | int
-    ) -> tuple[np.int64, float, bool, bool, dict[str, Any]]:
+    def step(self, action: np.int64 | int) -> tuple[np.int64, float, bool, bool, dict[str, Any]]:
         """Move one cell, unless a wall or the border is in the way."""
         self._cell = self._moved(self._cell, MOVES[int(action)], self.walls)
         self._total_steps += 1
         self._elapsed += 1
         terminated = self._cell == self.goal
         truncated = (
-            not terminated
-            and self.max_steps is not None
-            and self._elapsed >= self.max_steps
+            not terminated and self.max_steps is not None and self._elapsed >= self.max_steps
         )
         reward = 1.0 if terminated else 0.0
         return (
