@@ -239,10 +239,8 @@ def compare(
 
 def format_table(table: pd.DataFrame) -> str:
     """The table with one line per method: ``estimate [low, high]`` per metric."""
-    cells = table.assign(
-        text=[f"{e:.4g} [{lo:.4g}, {hi:.4g}]" for e, lo, hi in
-              zip(table["estimate"], table["low"], table["high"], strict=True)]
-    )  # fmt: skip
+    bounds = zip(table["estimate"], table["low"], table["high"], strict=True)
+    cells = table.assign(text=[f"{e:.4g} [{lo:.4g}, {hi:.4g}]" for e, lo, hi in bounds])
     wide = cells.pivot(index="method", columns="metric", values="text")
     order = list(dict.fromkeys(table["method"]))
     return wide.loc[order, list(METRICS)].to_string()
