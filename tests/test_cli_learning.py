@@ -58,3 +58,12 @@ def test_compare_rejects_an_unknown_environment(capsys) -> None:
     with pytest.raises(SystemExit):
         main(["compare", "--env", "maze-of-doom"])
     assert "shifting-goal" in capsys.readouterr().err
+
+
+def test_paper_outputs_are_identical_for_any_process_count(tmp_path: Path) -> None:
+    argv = ["paper", "--case", "I", "--episodes", "5", "--seeds", "3", "--quiet"]
+    for processes in ("1", "2"):
+        assert main([*argv, "--out", str(tmp_path / processes), "--processes", processes]) == 0
+    for stem in ("intermediate", "final", "iterations"):
+        for csv in sorted((tmp_path / "1" / stem).glob("*.csv")):
+            assert csv.read_bytes() == (tmp_path / "2" / stem / csv.name).read_bytes()

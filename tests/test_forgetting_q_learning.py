@@ -4,10 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from learning_helpers import play
 
 from zmpq.exceptions import InvalidParameterError
-from zmpq.learning import PAPER_SETTINGS, ForgettingQLearning, QLearning, Transition
+from zmpq.learning import (
+    PAPER_SETTINGS,
+    AgentSettings,
+    Exploration,
+    ForgettingQLearning,
+    QLearning,
+    Transition,
+)
 from zmpq.learning.envs import JointAngleEnv
 
 
@@ -75,3 +84,25 @@ def test_bad_forgetting_factor_is_rejected(factor: float) -> None:
 def test_bad_forgetting_default_is_rejected() -> None:
     with pytest.raises(InvalidParameterError, match="`forgetting_default` must be a finite"):
         ForgettingQLearning(2, 2, forgetting_default=float("inf"))
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    seed=st.integers(0, 2**31),
+    learning_rate=st.floats(0.05, 1.0),
+    gamma=st.floats(0.0, 0.99),
+    epsilon=st.floats(0.0, 1.0),
+    decay=st.floats(0.5, 1.0),
+)
+def test_factor_one_matches_q_learning_for_any_settings(
+    seed: int, learning_rate: float, gamma: float, epsilon: float, decay: float
+) -> None:
+    settings = AgentSettings(learning_rate, gamma, epsilon, decay, Exploration.paper())
+    forgetting = ForgettingQLearning(6, 2, settings, seed=seed, value_forgetting=1.0)
+    plain = QLearning(6, 2, settings, seed=seed)
+    env_a, env_b = (
+        JointAngleEnv(goal_deg=5.0, max_steps=30),
+        JointAngleEnv(goal_deg=5.0, max_steps=30),
+    )
+    assert play(forgetting, env_a, 8, seed=seed) == play(plain, env_b, 8, seed=seed)
+    assert np.array_equal(forgetting.q_table, plain.q_table)
