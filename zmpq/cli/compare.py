@@ -17,11 +17,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "compare",
         help="compare forgetting Q-learning with baselines on a changing task",
     )
-    parser.add_argument("--env", required=True, choices=sorted(SCENARIOS))
+    parser.add_argument("--env", required=True, choices=sorted(SCENARIOS), help="changing task")
     parser.add_argument("--seeds", type=int, default=30, help="number of seeds (0..N-1)")
-    parser.add_argument("--out", type=Path, default=Path("out/compare"))
-    parser.add_argument("--value-forgetting", type=float, default=0.95)
-    parser.add_argument("--processes", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=Path("out/compare"), help="output directory")
+    parser.add_argument(
+        "--value-forgetting", type=float, default=0.95, help="factor of forgetting Q"
+    )
+    parser.add_argument("--processes", type=int, default=2, help="worker processes")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(run=run)
 

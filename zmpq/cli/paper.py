@@ -28,18 +28,29 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
         "paper", help="reproduce a case of the forgetting Q-learning paper"
     )
-    parser.add_argument("--case", required=True, choices=sorted(CASES))
-    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--case", required=True, choices=sorted(CASES), help="the paper's case")
+    parser.add_argument("--episodes", type=int, default=100, help="episodes per seed")
     parser.add_argument("--seeds", type=int, default=30, help="number of seeds (0..N-1)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the workbooks")
-    parser.add_argument("--out", type=Path, default=Path("out/paper"))
-    parser.add_argument("--reading", choices=READINGS, default=PaperSetup.reading)
-    parser.add_argument("--exploit", choices=EXPLOIT_RULES, default=PaperSetup.exploit)
-    parser.add_argument("--gamma", type=float, default=PaperSetup.gamma)
-    parser.add_argument("--goal", type=float, default=PaperSetup.goal_deg, help="deg")
-    parser.add_argument("--max-steps", type=int, default=PaperSetup.max_steps)
-    parser.add_argument("--value-forgetting", type=float, default=PaperSetup.value_forgetting)
-    parser.add_argument("--processes", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=Path("out/paper"), help="output directory")
+    parser.add_argument(
+        "--reading", choices=READINGS, default=PaperSetup.reading, help="epsilon test"
+    )
+    parser.add_argument(
+        "--exploit", choices=EXPLOIT_RULES, default=PaperSetup.exploit, help="exploit rule"
+    )
+    parser.add_argument("--gamma", type=float, default=PaperSetup.gamma, help="discount")
+    parser.add_argument(
+        "--goal", type=float, default=PaperSetup.goal_deg, help="goal angle, in deg"
+    )
+    parser.add_argument("--max-steps", type=int, default=PaperSetup.max_steps, help="iteration cap")
+    parser.add_argument(
+        "--value-forgetting",
+        type=float,
+        default=PaperSetup.value_forgetting,
+        help="value-forgetting factor (1: none)",
+    )
+    parser.add_argument("--processes", type=int, default=2, help="worker processes")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(run=run)
 
