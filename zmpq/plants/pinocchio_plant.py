@@ -1,0 +1,291 @@
+r"""Analytic plant: Pinocchio floating-base dynamics with rigid sole contacts.
+
+Each sole in contact is a 6D rigid constraint
+(``pin.RigidConstraintModel(CONTACT_6D)``) anchored flat on the ground ``z = 0``
+where it touched down. ``pin.constraintDynamics`` solves
+
+.. math::
+
+    M \ddot q + h = S^\top \tau + \tau_{ext} + J_c^\top \lambda, \qquad
+    J_c \ddot q + \dot J_c \dot q = -K_p e - K_d \dot e
+
+(Baumgarte stabilisation of the contact placement error :math:`e`), and the
+state is integrated with semi-implicit Euler at ``dt`` (1 kHz by default).
+A sole touches down when the walk wants it on the ground and it is within
+``touchdown_height`` of it; the impact is plastic (``pin.impulseDynamics``
+with zero restitution). A sole lifts off when the walk releases it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from zmpq.biped import Biped
+from zmpq.plants.disturbances import Payload, Push
+from zmpq.plants.plant import Fall, Plant
+from zmpq.validation import positive, vector
+
+SIDES = ("left", "right")
+LOCAL = pin.ReferenceFrame.LOCAL
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class PinocchioPlant(Plant):
+    """Rigid-contact biped simulated with Pinocchio's constraint dynamics.
+
+    The plant owns a copy of the robot model; a :class:`Payload` changes that
+    copy only, so it stays unknown to a controller using ``biped.model``.
+
+    Args:
+        biped: Robot to simulate.
+        q: Initial configuration (default: the reference posture, both soles down).
+        v: Initial velocity (default: zero).
+        pushes: Forces on the trunk over time.
+        payload: Mass fixed to the trunk.
+        baumgarte_stiffness: Contact position correction, in 1/s^2.
+        baumgarte_damping: Contact velocity correction, in 1/s.
+        touchdown_height: Sole height below which a wanted contact closes, in m.
+        min_trunk_height: Trunk height below which the robot has fallen, in m
+            (default: half its initial height).
+        cop_tolerance: Distance a sole CoP may exceed its sole edge, in m.
+    """
+
+    def __init__(
+        self,
+        biped: Biped,
+        q: NDArray | None = None,
+        v: NDArray | None = None,
+        pushes: Sequence[Push] = (),
+        payload: Payload | None = None,
+        baumgarte_stiffness: float = 100.0,
+        baumgarte_damping: float = 20.0,
+        touchdown_height: float = 0.002,
+        min_trunk_height: float | None = None,
+        cop_tolerance: float = 1e-4,
+    ) -> None:
+        self.biped = biped
+        self.model = pin.Model(biped.model)
+        self._trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
+        if payload is not None:
+            _add_payload(self.model, self._trunk_id, payload)
+        self.data = self.model.createData()
+        self.pushes = tuple(pushes)
+        self.gains = (
+            positive("baumgarte_stiffness", baumgarte_stiffness),
+            positive("baumgarte_damping", baumgarte_damping),
+        )
+        self.touchdown_height = touchdown_height
+        self.cop_tolerance = cop_tolerance
+        self._q = (
+            biped.reference_configuration()
+            if q is None
+            else vector("q", q, biped.nq).copy()
+        )
+        self._v = np.zeros(biped.nv) if v is None else vector("v", v, biped.nv).copy()
+        self._time = 0.0
+        self._tau = np.zeros(biped.nv)
+        self._fall: Fall | None = None
+        self._constraints: dict[str, pin.RigidConstraintModel] = {}
+        self._models = pin.StdVec_RigidConstraintModel()
+        self._datas = pin.StdVec_RigidConstraintData()
+        self._prox = pin.ProximalSettings(1e-12, 1e-12, 0.0, 1)
+        self._wrenches: dict[str, NDArray] = {}
+        pin.framesForwardKinematics(self.model, self.data, self._q)
+        self._min_trunk_height = (
+            0.5 * self.data.oMf[self._trunk_id].translation[2]
+            if min_trunk_height is None
+            else min_trunk_height
+        )
+        for side in SIDES:
+            if self._sole_height(side) <= touchdown_height:
+                self._constraints[side] = self._anchor(side)
+        self._rebuild()
+
+    @property
+    def time(self) -> float:
+        """Simulated time, in s."""
+        return self._time
+
+    @property
+    def q(self) -> NDArray:
+        """Configuration ``(19,)``."""
+        return self._q
+
+    @property
+    def v(self) -> NDArray:
+        """Velocity ``(18,)``."""
+        return self._v
+
+    @property
+    def mass(self) -> float:
+        """Plant mass (with payload), in kg."""
+        return float(sum(inertia.mass for inertia in self.model.inertias))
+
+    @property
+    def contacts(self) -> tuple[str, ...]:
+        """Soles in contact, in the order ``("left", "right")``."""
+        return tuple(side for side in SIDES if side in self._constraints)
+
+    @property
+    def anchors(self) -> dict[str, pin.SE3]:
+        """Where each sole in contact is held (``transform_sole_to_world``)."""
+        return {side: c.joint2_placement for side, c in self._constraints.items()}
+
+    def set_planned_contacts(self, sides: tuple[str, ...]) -> None:
+        """Lift off soles not in ``sides``; touch down those that reach the ground."""
+        changed = False
+        for side in SIDES:
+            if side not in sides and side in self._constraints:
+                del self._constraints[side]
+                changed = True
+        landing = [
+            side
+            for side in sides
+            if side not in self._constraints
+            and self._sole_height(side) <= self.touchdown_height
+        ]
+        for side in landing:
+            self._constraints[side] = self._anchor(side)
+        if changed or landing:
+            self._rebuild()
+        if landing:
+            self._v = pin.impulseDynamics(
+                self.model,
+                self.data,
+                self._q,
+                self._v,
+                self._models,
+                self._datas,
+                0.0,
+                self._prox,
+            ).copy()
+
+    def step(self, torques: NDArray, dt: float) -> None:
+        """Advance by ``dt`` (s) under joint ``torques`` (N m) and the active pushes."""
+        self._tau[:6] = 0.0
+        self._tau[6:] = torques
+        self._add_pushes()
+        if self._constraints:
+            acceleration = pin.constraintDynamics(
+                self.model,
+                self.data,
+                self._q,
+                self._v,
+                self._tau,
+                self._models,
+                self._datas,
+                self._prox,
+            )
+        else:
+            acceleration = pin.aba(self.model, self.data, self._q, self._v, self._tau)
+        self._record_wrenches()
+        self._v = self._v + acceleration * dt
+        self._q = pin.integrate(self.model, self._q, self._v * dt)
+        self._time += dt
+        if self._fall is None:
+            self._fall = self._detect_fall()
+
+    def contact_wrenches(self) -> dict[str, NDArray]:
+        """Ground wrench on each sole in contact at the last step, about the origin."""
+        return dict(self._wrenches)
+
+    def measured_zmp(self) -> NDArray:
+        """CoP of the last step's contact wrenches on ``z = 0``, in m."""
+        if not self._wrenches:
+            return np.full(2, np.nan)
+        total = np.sum(list(self._wrenches.values()), axis=0)
+        if total[2] <= 0.0:
+            return np.full(2, np.nan)
+        return np.array([-total[4] / total[2], total[3] / total[2]])
+
+    def fall(self) -> Fall | None:
+        """The first fall detected, or ``None``."""
+        return self._fall
+
+    def _anchor(self, side: str) -> pin.RigidConstraintModel:
+        frame = self.model.frames[self.biped.sole_frame_ids[side]]
+        placement = self.data.oMf[self.biped.sole_frame_ids[side]]
+        rotation = placement.rotation
+        yaw = np.arctan2(rotation[1, 0], rotation[0, 0])
+        flat = pin.SE3(
+            pin.utils.rpyToMatrix(0.0, 0.0, yaw), placement.translation * [1, 1, 0]
+        )
+        constraint = pin.RigidConstraintModel(
+            pin.ContactType.CONTACT_6D,
+            self.model,
+            frame.parentJoint,
+            frame.placement,
+            0,
+            flat,
+            LOCAL,
+        )
+        constraint.corrector.Kp[:] = self.gains[0]
+        constraint.corrector.Kd[:] = self.gains[1]
+        constraint.name = side
+        return constraint
+
+    def _rebuild(self) -> None:
+        self._models = pin.StdVec_RigidConstraintModel()
+        self._datas = pin.StdVec_RigidConstraintData()
+        for side in self.contacts:
+            self._models.append(self._constraints[side])
+            self._datas.append(self._constraints[side].createData())
+        pin.initConstraintDynamics(self.model, self.data, self._models)
+
+    def _sole_height(self, side: str) -> float:
+        pin.framesForwardKinematics(self.model, self.data, self._q)
+        return float(self.data.oMf[self.biped.sole_frame_ids[side]].translation[2])
+
+    def _add_pushes(self) -> None:
+        active = [push for push in self.pushes if push.active(self._time)]
+        if not active:
+            return
+        pin.computeJointJacobians(self.model, self.data, self._q)
+        pin.updateFramePlacements(self.model, self.data)
+        jacobian = pin.getFrameJacobian(self.model, self.data, self._trunk_id, LWA)
+        rotation = self.data.oMf[self._trunk_id].rotation
+        for push in active:
+            force = push.force_in_world
+            lever = rotation @ np.asarray(push.point_in_trunk, dtype=float)  # [m]
+            self._tau += jacobian[:3].T @ force + jacobian[3:].T @ np.cross(
+                lever, force
+            )
+
+    def _record_wrenches(self) -> None:
+        self._wrenches = {}
+        for model, data in zip(self._models, self._datas, strict=True):
+            placement = data.oMc1
+            force = placement.rotation @ data.contact_force.linear
+            moment = placement.rotation @ data.contact_force.angular
+            moment += np.cross(placement.translation, force)
+            self._wrenches[model.name] = np.concatenate([force, moment])
+        self._local = {
+            m.name: d.contact_force.vector.copy()
+            for m, d in zip(self._models, self._datas, strict=True)
+        }
+
+    def _detect_fall(self) -> Fall | None:
+        for side, local in self._local.items():
+            if local[2] <= 0.0:
+                return Fall(self._time, f"negative normal force on the {side} sole")
+            cop = np.array([-local[4], local[3]]) / local[2]  # [m] sole frame
+            half = np.array([self.biped.sole_length, self.biped.sole_width]) / 2
+            if np.any(np.abs(cop) > half + self.cop_tolerance):
+                return Fall(self._time, f"{side} sole CoP left the sole")
+        pin.framesForwardKinematics(self.model, self.data, self._q)
+        if self.data.oMf[self._trunk_id].translation[2] < self._min_trunk_height:
+            return Fall(self._time, "trunk below its minimum height")
+        return None
+
+
+def _add_payload(model: pin.Model, frame_id: int, payload: Payload) -> None:
+    frame = model.frames[frame_id]
+    offset = frame.placement.act(np.asarray(payload.offset_in_trunk, dtype=float))
+    sphere = pin.Inertia.FromSphere(payload.mass, payload.radius)
+    model.inertias[frame.parentJoint] += pin.Inertia(
+        payload.mass, offset, sphere.inertia
+    )

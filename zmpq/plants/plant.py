@@ -1,0 +1,75 @@
+"""Abstract plant: what a controller can drive and measure."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+from numpy.typing import NDArray
+
+
+@dataclass(frozen=True)
+class Fall:
+    """Why and when a plant fell.
+
+    Attributes:
+        time: Simulated time of the fall, in s.
+        reason: Human-readable cause, e.g. ``"left sole CoP left the sole"``.
+    """
+
+    time: float
+    reason: str
+
+
+class Plant(ABC):
+    """A simulated (or real) biped driven by joint torques.
+
+    Control and learning code talk to a plant only through this interface,
+    so the same loop runs against the analytic plant, another physics engine
+    or hardware. Wrenches are ``[f, n]``: force (N) and moment about the
+    world origin (N m), world axes, exerted by the ground on the robot.
+    """
+
+    @property
+    @abstractmethod
+    def time(self) -> float:
+        """Simulated time, in s."""
+
+    @property
+    @abstractmethod
+    def q(self) -> NDArray:
+        """Measured configuration ``(19,)`` (base in m + quaternion, joints in rad)."""
+
+    @property
+    @abstractmethod
+    def v(self) -> NDArray:
+        """Measured velocity ``(18,)`` (Pinocchio free-flyer convention)."""
+
+    @property
+    @abstractmethod
+    def contacts(self) -> tuple[str, ...]:
+        """Sides whose soles touch the ground (what force sensors would report)."""
+
+    @abstractmethod
+    def set_planned_contacts(self, sides: tuple[str, ...]) -> None:
+        """Tell the plant which soles the walk wants on the ground.
+
+        Soles not listed lift off; listed soles touch down once they reach
+        the ground.
+        """
+
+    @abstractmethod
+    def step(self, torques: NDArray, dt: float) -> None:
+        """Advance by ``dt`` (s) with joint ``torques`` (N m, ``(12,)``)."""
+
+    @abstractmethod
+    def contact_wrenches(self) -> dict[str, NDArray]:
+        """Ground wrench ``(6,)`` on each sole in contact, about the world origin."""
+
+    @abstractmethod
+    def measured_zmp(self) -> NDArray:
+        """CoP ``[x, y]`` of the contact wrenches on the ground, in m (NaN if none)."""
+
+    @abstractmethod
+    def fall(self) -> Fall | None:
+        """The fall detected so far, or ``None``."""

@@ -1,0 +1,99 @@
+"""Whole-body quantities of the controller's model, computed once per tick."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from zmpq.biped import Biped
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class ModelState:
+    """Dynamics, Jacobians and drifts of the controller's model at ``(q, v)``.
+
+    :meth:`update` runs Pinocchio's ``computeAllTerms`` (mass matrix,
+    nonlinear effects, joint Jacobians, CoM Jacobian) and one forward pass at
+    zero acceleration whose accelerations are the drifts
+    :math:`\\dot{J}\\dot{q}` of every frame and of the CoM. Tasks and the QP
+    read their inputs here, so the model is evaluated once per control tick.
+    Frame Jacobians are in the ``LOCAL_WORLD_ALIGNED`` frame (origin at the
+    frame, axes of the world).
+
+    Attributes:
+        biped: The controller's robot model.
+        stance: Sides whose soles are in contact this tick.
+        mass: Model mass, in kg.
+        mass_matrix: Joint-space inertia ``(nv, nv)``.
+        nonlinear_effects: Coriolis, centrifugal and gravity terms ``(nv,)``.
+        com_in_world: CoM, in m.
+        com_velocity: CoM velocity, in m/s.
+        com_jacobian: ``(3, nv)``.
+        com_drift: CoM acceleration at zero joint acceleration, in m/s^2.
+        sole_placements: ``transform_sole_to_world`` per side.
+        sole_jacobians: ``(6, nv)`` per side.
+        sole_drifts: Classical sole acceleration at zero joint acceleration ``(6,)``.
+        sole_velocities: Sole spatial velocity ``(6,)`` in m/s and rad/s.
+        trunk_rotation: Trunk-to-world rotation ``(3, 3)``.
+        trunk_jacobian: Angular rows ``(3, nv)`` of the trunk frame Jacobian.
+        trunk_drift: Trunk angular acceleration at zero joint acceleration, in rad/s^2.
+        trunk_velocity: Trunk angular velocity in the world, in rad/s.
+    """
+
+    def __init__(self, biped: Biped) -> None:
+        self.biped = biped
+        self.model = biped.model
+        self.data = biped.model.createData()
+        self.nv = int(self.model.nv)
+        self.mass = biped.mass
+        self.stance: tuple[str, ...] = ("left", "right")
+        self.q = biped.reference_configuration()
+        self.v = np.zeros(self.nv)
+        self._zero = np.zeros(self.nv)
+        self._lower = np.tril_indices(self.nv, -1)
+        self._trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
+        self.sole_placements: dict[str, pin.SE3] = {}
+        self.sole_jacobians: dict[str, NDArray] = {}
+        self.sole_drifts: dict[str, NDArray] = {}
+        self.sole_velocities: dict[str, NDArray] = {}
+        self.update(self.q, self.v, self.stance)
+
+    def update(self, q: NDArray, v: NDArray, stance: tuple[str, ...]) -> None:
+        """Evaluate the model at configuration ``q`` and velocity ``v``.
+
+        Args:
+            q: Configuration ``(nq,)``.
+            v: Velocity ``(nv,)``.
+            stance: Sides in contact, e.g. ``("left", "right")``.
+        """
+        model, data = self.model, self.data
+        self.q, self.v, self.stance = q, v, stance
+        pin.computeAllTerms(model, data, q, v)
+        self.mass_matrix = data.M  # upper triangle only: mirror it
+        self.mass_matrix[self._lower] = self.mass_matrix.T[self._lower]
+        self.nonlinear_effects = data.nle
+        self.com_in_world = data.com[0].copy()
+        self.com_velocity = data.vcom[0].copy()
+        self.com_jacobian = data.Jcom
+        pin.centerOfMass(model, data, q, v, self._zero)
+        self.com_drift = data.acom[0].copy()
+        pin.updateFramePlacements(model, data)
+        for side, frame_id in self.biped.sole_frame_ids.items():
+            self.sole_placements[side] = data.oMf[frame_id]
+            self.sole_jacobians[side] = pin.getFrameJacobian(model, data, frame_id, LWA)
+            self.sole_drifts[side] = pin.getFrameClassicalAcceleration(
+                model, data, frame_id, LWA
+            ).vector
+            self.sole_velocities[side] = pin.getFrameVelocity(
+                model, data, frame_id, LWA
+            ).vector
+        self.trunk_rotation = data.oMf[self._trunk_id].rotation
+        self.trunk_jacobian = pin.getFrameJacobian(model, data, self._trunk_id, LWA)[3:]
+        self.trunk_drift = pin.getFrameAcceleration(
+            model, data, self._trunk_id, LWA
+        ).angular
+        self.trunk_velocity = pin.getFrameVelocity(
+            model, data, self._trunk_id, LWA
+        ).angular

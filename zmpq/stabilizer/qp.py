@@ -1,0 +1,274 @@
+r"""Build the stabilizer's inverse-dynamics QP as a :class:`qpsolvers.Problem`.
+
+Variables :math:`x = (\ddot q, f)`: the ``nv = 18`` generalized accelerations
+and the forces :math:`f_k \in \mathbb{R}^3` (world axes) at the four corners
+of every stance sole, 42 variables in double support and 30 in single support.
+A corner force :math:`f_k` at :math:`p_k = p_s + r_k` acts on the sole frame
+:math:`s` as the wrench :math:`(f_k, r_k \times f_k)`, so the generalized
+contact force is :math:`J_c^\top f` with :math:`J_c^\top = \sum_s J_s^\top
+G_s`, :math:`J_s` the ``LOCAL_WORLD_ALIGNED`` sole Jacobian.
+
+Equality constraints:
+
+.. math::
+
+    M_u \ddot q + h_u = (J_c^\top)_u f
+    \quad \text{(floating base, 6 rows)}, \qquad
+    J_s \ddot q + \dot J_s \dot q = a_s^*
+    \quad \text{(each stance sole, 6 rows)},
+
+with :math:`a_s^* = -K_d \nu_s - K_p e_s` damping the sole velocity
+:math:`\nu_s` and correcting its height and tilt error :math:`e_s`.
+
+Inequality constraints: inner linearised friction pyramids
+:math:`|f_{k,x}|, |f_{k,y}| \le (\mu/\sqrt 2) f_{k,z}`; unilateral contact
+:math:`f_{k,z} \ge f_{min}`; torque limits :math:`|\tau| \le \tau_{max}` on
+:math:`\tau = M_a \ddot q + h_a - (J_c^\top)_a f`; joint accelerations that
+keep :math:`q + \dot q T + \ddot q T^2 / 2` inside the URDF limits over the
+horizon :math:`T`. Since every corner lies in its sole (inset by
+``cop_inset``) and pushes, the ZMP is a convex combination of corners: it
+lies in the support polygon by construction.
+
+Cost: the sum of the tasks' :math:`\tfrac{w}{2}\lVert A x_B - b\rVert^2`
+plus a tiny Tikhonov term that keeps the Hessian positive definite.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import qpsolvers
+from numpy.typing import NDArray
+
+from zmpq.stabilizer.model_state import ModelState
+from zmpq.stabilizer.settings import StabilizerSettings
+from zmpq.stabilizer.tasks.rotation import rotation_error_in_world, yaw_rotation
+from zmpq.stabilizer.tasks.task import Task
+from zmpq.walk_plan import WalkPlan
+
+UNBOUNDED = 1e6
+"""Bound used for variables without a limit (base accelerations, tangential forces)."""
+
+REGULARIZATION = 1e-8
+"""Tikhonov weight on every variable, keeping the Hessian positive definite."""
+
+CORNERS_PER_SOLE = 4
+
+
+class StabilizerProblem(qpsolvers.Problem):
+    r"""The stabilizer QP plus what is needed to read its solution.
+
+    A :class:`qpsolvers.Problem` (``P, q, G, h, A, b, lb, ub``) with:
+
+    Attributes:
+        nv: Number of acceleration variables.
+        stance: Sides whose corner forces follow the accelerations in ``x``.
+        corners_in_world: ``(4 * len(stance), 3)`` corner positions, in m.
+        torque_matrix: ``(12, n)`` map :math:`T` with :math:`\tau = T x + t`.
+        torque_offset: ``(12,)`` offset :math:`t`, in N m.
+        contact_jacobian_transpose: ``(nv, 3 * corners)`` :math:`J_c^\top`.
+    """
+
+    def __init__(
+        self,
+        cost: tuple[NDArray, NDArray],
+        equalities: tuple[NDArray, NDArray],
+        inequalities: tuple[NDArray, NDArray],
+        bounds: tuple[NDArray, NDArray],
+        contact: tuple[NDArray, NDArray],
+        torque: tuple[NDArray, NDArray],
+        stance: tuple[str, ...],
+        nv: int,
+    ) -> None:
+        super().__init__(*cost, *inequalities, *equalities, *bounds)
+        self.nv = nv
+        self.stance = stance
+        self.contact_jacobian_transpose, self.corners_in_world = contact
+        self.torque_matrix, self.torque_offset = torque
+
+
+def build_qp(
+    state: ModelState,
+    tasks: Sequence[Task],
+    plan: WalkPlan,
+    tick: int,
+    settings: StabilizerSettings,
+) -> StabilizerProblem:
+    """The inverse-dynamics QP of one control tick (see the module docstring).
+
+    Args:
+        state: The controller's model evaluated at the measured state
+            (``state.stance`` names the soles in contact).
+        tasks: Weighted costs.
+        plan: Walk references.
+        tick: Current tick of ``plan``.
+        settings: Gains and limits.
+    """
+    nv = state.nv
+    contact = contact_terms(state, settings.cop_inset)
+    n = nv + contact[0].shape[1]
+    torque = _torque_map(state, contact[0])
+    return StabilizerProblem(
+        cost=_cost(state, tasks, plan, tick, n),
+        equalities=_equalities(state, contact[0], settings),
+        inequalities=_inequalities(state, torque, contact[0].shape[1], settings),
+        bounds=_bounds(state, n, settings),
+        contact=contact,
+        torque=torque,
+        stance=state.stance,
+        nv=nv,
+    )
+
+
+def sole_corner_offsets(length: float, width: float, inset: float) -> NDArray:
+    """Corners ``(4, 3)`` of a sole shrunk by ``inset``, in the sole frame, in m."""
+    half_l, half_w = 0.5 * length - inset, 0.5 * width - inset
+    return np.array(
+        [
+            [half_l, half_w, 0.0],
+            [-half_l, half_w, 0.0],
+            [-half_l, -half_w, 0.0],
+            [half_l, -half_w, 0.0],
+        ]
+    )
+
+
+def contact_terms(state: ModelState, inset: float) -> tuple[NDArray, NDArray]:
+    r"""Contact Jacobian transpose :math:`J_c^\top` and corners in the world."""
+    biped = state.biped
+    offsets_in_sole = sole_corner_offsets(biped.sole_length, biped.sole_width, inset)
+    nv, sides = state.nv, len(state.stance)
+    jacobian_t = np.empty((nv, sides, CORNERS_PER_SOLE, 3))
+    corners = np.empty((sides, CORNERS_PER_SOLE, 3))
+    for i, side in enumerate(state.stance):
+        placement = state.sole_placements[side]
+        offsets = offsets_in_sole @ placement.rotation.T  # [m] world axes
+        jacobian = state.sole_jacobians[side]
+        moment_arm = (jacobian[3:].T @ _cross_matrices(offsets)).reshape(
+            nv, CORNERS_PER_SOLE, 3
+        )
+        jacobian_t[:, i] = moment_arm + jacobian[:3].T[:, np.newaxis, :]
+        corners[i] = offsets + placement.translation
+    return jacobian_t.reshape(nv, -1), corners.reshape(-1, 3)
+
+
+def _cross_matrices(offsets: NDArray) -> NDArray:
+    """``[r_1]x ... [r_k]x`` side by side, shape ``(3, 3k)``."""
+    x, y, z = offsets[:, 0], offsets[:, 1], offsets[:, 2]
+    cross = np.zeros((3, len(offsets), 3))
+    cross[0, :, 1], cross[0, :, 2] = -z, y
+    cross[1, :, 0], cross[1, :, 2] = z, -x
+    cross[2, :, 0], cross[2, :, 1] = -y, x
+    return cross.reshape(3, -1)
+
+
+def _cost(
+    state: ModelState, tasks: Sequence[Task], plan: WalkPlan, tick: int, n: int
+) -> tuple[NDArray, NDArray]:
+    hessian = np.zeros((n, n))
+    hessian.flat[:: n + 1] = REGULARIZATION
+    linear = np.zeros(n)
+    nv = state.nv
+    for task in tasks:
+        matrix, target = task.residual(state, plan, tick)
+        block = slice(0, nv) if task.block == "acceleration" else slice(nv, n)
+        weighted = task.weight * matrix.T  # [cost / unit^2]
+        hessian[block, block] += weighted @ matrix
+        linear[block] -= weighted @ target
+    return hessian, linear
+
+
+def _equalities(
+    state: ModelState, jacobian_t: NDArray, settings: StabilizerSettings
+) -> tuple[NDArray, NDArray]:
+    nv, nf = state.nv, jacobian_t.shape[1]
+    matrix = np.zeros((6 + 6 * len(state.stance), nv + nf))
+    vector = np.empty(matrix.shape[0])
+    matrix[:6, :nv] = state.mass_matrix[:6]
+    matrix[:6, nv:] = -jacobian_t[:6]
+    vector[:6] = -state.nonlinear_effects[:6]
+    for i, side in enumerate(state.stance):
+        rows = slice(6 + 6 * i, 12 + 6 * i)
+        matrix[rows, :nv] = state.sole_jacobians[side]
+        vector[rows] = (
+            stance_sole_acceleration(state, side, settings) - state.sole_drifts[side]
+        )
+    return matrix, vector
+
+
+def stance_sole_acceleration(
+    state: ModelState, side: str, settings: StabilizerSettings
+) -> NDArray:
+    r"""Stabilising acceleration :math:`a_s^* = -K_d \nu_s - K_p e_s` of a stance sole.
+
+    The error :math:`e_s` holds the sole height above the ground ``z = 0`` (m)
+    and its tilt (rad, roll and pitch as a rotation vector); the horizontal
+    position and the yaw where the foot landed are kept, not corrected.
+    """
+    placement = state.sole_placements[side]
+    rotation = placement.rotation
+    flat = yaw_rotation(math.atan2(rotation[1, 0], rotation[0, 0]))
+    error = np.zeros(6)
+    error[2] = placement.translation[2]
+    error[3:] = -rotation_error_in_world(flat, rotation)
+    return (
+        -settings.contact_damping * state.sole_velocities[side]
+        - settings.contact_stiffness * error
+    )
+
+
+def _torque_map(state: ModelState, jacobian_t: NDArray) -> tuple[NDArray, NDArray]:
+    r"""Actuated rows :math:`\tau = [M_a, -(J_c^\top)_a] x + h_a` of the dynamics."""
+    return np.hstack([state.mass_matrix[6:], -jacobian_t[6:]]), state.nonlinear_effects[
+        6:
+    ].copy()
+
+
+def _inequalities(
+    state: ModelState,
+    torque_map: tuple[NDArray, NDArray],
+    nf: int,
+    settings: StabilizerSettings,
+) -> tuple[NDArray, NDArray]:
+    nv = state.nv
+    torque, bias = torque_map
+    limit = state.model.effortLimit[6:]
+    corners = nf // 3
+    matrix = np.zeros((24 + 4 * corners, nv + nf))
+    matrix[:12], matrix[12:24] = torque, -torque
+    friction = matrix[24:, nv:].reshape(corners, 4, corners, 3)
+    friction[np.arange(corners), :, np.arange(corners)] = _pyramid(state.biped.friction)
+    vector = np.zeros(matrix.shape[0])
+    vector[:12], vector[12:24] = limit - bias, limit + bias
+    return matrix, vector
+
+
+def _pyramid(mu: float) -> NDArray:
+    """Inner friction pyramid ``|fx|, |fy| <= mu/sqrt(2) fz`` as ``A f <= 0``."""
+    slope = mu / math.sqrt(2.0)
+    return np.array(
+        [
+            [1.0, 0.0, -slope],
+            [-1.0, 0.0, -slope],
+            [0.0, 1.0, -slope],
+            [0.0, -1.0, -slope],
+        ]
+    )
+
+
+def _bounds(
+    state: ModelState, n: int, settings: StabilizerSettings
+) -> tuple[NDArray, NDArray]:
+    lower, upper = np.full(n, -UNBOUNDED), np.full(n, UNBOUNDED)
+    lower[state.nv + 2 :: 3] = settings.min_normal_force
+    q_idx, v_idx = state.biped.joint_q_indices, state.biped.joint_v_indices
+    horizon = settings.joint_limit_horizon  # [s]
+    coast = state.q[q_idx] + state.v[v_idx] * horizon  # [rad]
+    scale = 2.0 / horizon**2  # [1/s^2]
+    cap = settings.max_joint_acceleration
+    low = np.clip(scale * (state.model.lowerPositionLimit[q_idx] - coast), -cap, cap)
+    high = np.clip(scale * (state.model.upperPositionLimit[q_idx] - coast), -cap, cap)
+    lower[v_idx], upper[v_idx] = np.minimum(low, high), np.maximum(low, high)
+    return lower, upper

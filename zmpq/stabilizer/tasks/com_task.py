@@ -1,0 +1,84 @@
+r"""CoM task: track the planned CoM with divergent-component-of-motion feedback."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from zmpq.stabilizer.model_state import ModelState
+from zmpq.stabilizer.tasks.task import Task
+from zmpq.walk_plan import WalkPlan
+from zmpq.zmp import GRAVITY
+
+
+class CoMTask(Task):
+    r"""Desired CoM acceleration from the plan plus DCM (capture point) feedback.
+
+    With :math:`\omega = \sqrt{g / z_c}` (planned CoM height :math:`z_c`), the
+    DCM :math:`\xi = c + \dot c / \omega` obeys :math:`\dot \xi = \omega (\xi -
+    p)` for the ZMP :math:`p`. Choosing :math:`p = p_{ref} + (1 + k/\omega) e`
+    with :math:`e = \xi - \xi_{ref}` makes :math:`\dot e = -k e`. Through the
+    cart-table model :math:`\ddot c = \omega^2 (c - p)` the horizontal CoM
+    acceleration target is
+
+    .. math::
+
+        \ddot c^*_{xy} = \ddot c_{ref} + \omega^2 (c - c_{ref})
+            - \omega (\omega + k) (\xi - \xi_{ref}),
+
+    and the height follows a PD law. The cost is
+    :math:`\lVert J_c \ddot q + \dot J_c \dot q - \ddot c^* \rVert^2`. The
+    contact constraints of the QP keep the resulting ZMP in the support
+    polygon, so a large error saturates at the polygon edge (ankle strategy).
+
+    Args:
+        weight: Task weight.
+        dcm_gain: :math:`k`, in 1/s.
+        height_stiffness: In 1/s^2.
+        height_damping: In 1/s.
+    """
+
+    def __init__(
+        self,
+        weight: float,
+        dcm_gain: float,
+        height_stiffness: float,
+        height_damping: float,
+    ) -> None:
+        super().__init__(weight)
+        self.dcm_gain = dcm_gain
+        self.height_stiffness = height_stiffness
+        self.height_damping = height_damping
+        self._target = np.zeros(3)
+
+    def desired_acceleration(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> NDArray:
+        """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2."""
+        c_ref = plan.com_position[tick]
+        v_ref = plan.com_velocity[tick]
+        a_ref = plan.com_acceleration[tick]
+        c, v = state.com_in_world, state.com_velocity
+        omega = math.sqrt(GRAVITY / c_ref[2])  # [1/s]
+        dcm_error = (c[:2] - c_ref[:2]) + (v[:2] - v_ref[:2]) / omega  # [m]
+        target = self._target
+        target[:2] = (
+            a_ref[:2]
+            + omega**2 * (c[:2] - c_ref[:2])
+            - omega * (omega + self.dcm_gain) * dcm_error
+        )
+        target[2] = (
+            a_ref[2]
+            + self.height_stiffness * (c_ref[2] - c[2])
+            + self.height_damping * (v_ref[2] - v[2])
+        )
+        return target
+
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
+        """``(J_com, c_ddot* - J_com_dot v)``, see the class docstring."""
+        target = self.desired_acceleration(state, plan, tick)
+        return state.com_jacobian, target - state.com_drift

@@ -1,0 +1,72 @@
+"""Swing-foot task: track the planned pose of every sole not in contact."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from zmpq.stabilizer.model_state import ModelState
+from zmpq.stabilizer.tasks.rotation import rotation_error_in_world, yaw_rotation
+from zmpq.stabilizer.tasks.task import Task
+from zmpq.walk_plan import WalkPlan
+
+
+class SwingFootTask(Task):
+    r"""Sole pose tracking for the feet in the air.
+
+    For a swing sole with position :math:`p`, rotation :math:`R`, spatial
+    velocity :math:`(\dot p, \omega)` (world axes) and planned
+    :math:`(p^*, \psi^*)` (position and yaw, the sole kept flat):
+
+    .. math::
+
+        a^* = \begin{bmatrix} \ddot p^* + K_p (p^* - p) + K_d (\dot p^* - \dot p) \\
+        K_p \log(R_z(\psi^*) R^\top) + K_d (\dot\psi^* e_z - \omega) \end{bmatrix},
+        \qquad \lVert J \ddot q + \dot J \dot q - a^* \rVert^2 .
+
+    Args:
+        weight: Task weight.
+        stiffness: :math:`K_p`, in 1/s^2.
+        damping: :math:`K_d`, in 1/s.
+    """
+
+    def __init__(self, weight: float, stiffness: float, damping: float) -> None:
+        super().__init__(weight)
+        self.stiffness = stiffness
+        self.damping = damping
+
+    def desired_acceleration(
+        self, state: ModelState, plan: WalkPlan, tick: int, side: str
+    ) -> NDArray:
+        """Desired spatial acceleration ``(6,)`` of a swing sole (world axes)."""
+        foot = plan.foot(side)
+        placement = state.sole_placements[side]
+        velocity = state.sole_velocities[side]
+        linear = (
+            foot.acceleration[tick]
+            + self.stiffness * (foot.position[tick] - placement.translation)
+            + self.damping * (foot.velocity[tick] - velocity[:3])
+        )
+        rotation_error = rotation_error_in_world(
+            yaw_rotation(foot.yaw[tick]), placement.rotation
+        )
+        angular_velocity_error = -velocity[3:].copy()
+        angular_velocity_error[2] += foot.yaw_rate[tick]
+        angular = (
+            self.stiffness * rotation_error + self.damping * angular_velocity_error
+        )
+        return np.concatenate([linear, angular])
+
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
+        """Stacked rows of the soles not in ``state.stance`` (none if both)."""
+        swing = [side for side in ("left", "right") if side not in state.stance]
+        if not swing:
+            return np.zeros((0, state.nv)), np.zeros(0)
+        matrices = [state.sole_jacobians[side] for side in swing]
+        targets = [
+            self.desired_acceleration(state, plan, tick, side) - state.sole_drifts[side]
+            for side in swing
+        ]
+        return np.vstack(matrices), np.concatenate(targets)
