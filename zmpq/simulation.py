@@ -61,8 +61,9 @@ def simulate(
     Log columns: ``time_s``, ``q_0..q_18``, ``v_0..v_17``, ``com_{x,y,z}_m``
     (controller's model), ``zmp_{planned,commanded,measured}_{x,y}_m``,
     ``margin_{commanded,measured}_m`` (signed distance to the polygon of the
-    soles in contact), ``contact`` (planned phase), ``stance`` (soles in
-    contact), ``tau_<joint>_Nm``, ``qp_found``, ``qp_status``,
+    soles in contact), ``support_{x,y}_{min,max}_m`` (polygon extent),
+    ``contact`` (planned phase), ``stance`` (soles in contact),
+    ``tau_<joint>_Nm``, ``qp_found``, ``qp_status``,
     ``qp_solve_time_s`` (backend), ``tick_time_s`` (model update + QP build +
     solve).
 
@@ -115,6 +116,7 @@ class _Recorder:
         self.zmp_commanded = np.zeros((ticks, 2))
         self.zmp_measured = np.zeros((ticks, 2))
         self.margins = np.zeros((ticks, 2))
+        self.extent = np.full((ticks, 4), np.nan)
         self.tau = np.zeros((ticks, 12))
         self.found = np.zeros(ticks, dtype=bool)
         self.status = np.empty(ticks, dtype=object)
@@ -145,6 +147,9 @@ class _Recorder:
         self.stance[tick] = "+".join(stance) if stance else "none"
         self.zmp_measured[tick] = plant.measured_zmp()
         polygon = self._support_polygon(plant, stance)
+        if polygon is not None:
+            self.extent[tick, :2] = polygon.vertices.min(axis=0)
+            self.extent[tick, 2:] = polygon.vertices.max(axis=0)
         for column, zmp in enumerate((self.zmp_commanded[tick], self.zmp_measured[tick])):
             usable = polygon is not None and math.isfinite(zmp.sum())
             self.margins[tick, column] = polygon.margin(zmp) if usable else np.nan  # type: ignore[union-attr]
@@ -178,6 +183,8 @@ class _Recorder:
             columns.update({f"zmp_{name}_{a}_m": array[:, i] for i, a in enumerate("xy")})
         columns["margin_commanded_m"] = self.margins[:n, 0]
         columns["margin_measured_m"] = self.margins[:n, 1]
+        for i, name in enumerate(("x_min", "y_min", "x_max", "y_max")):
+            columns[f"support_{name}_m"] = self.extent[:n, i]
         columns["contact"] = plan.contact[:n]
         columns["stance"] = self.stance[:n]
         names = _torque_names(self.biped)
@@ -267,7 +274,7 @@ def format_summary(summary: dict[str, Any]) -> str:
             f"({summary['duration_s']:.2f} s simulated), QP backend {summary['solver']}",
             f"distance walked      {summary['distance_walked_m']:.3f} m",
             f"outcome              {fell}",
-            f"min measured margin  " + (f"{margin * 1000:.1f} mm" if margin is not None else "n/a"),
+            "min measured margin  " + (f"{margin * 1000:.1f} mm" if margin is not None else "n/a"),
             f"QP time median/p99   {summary['qp_time_median_s'] * 1e6:.0f} / "
             f"{summary['qp_time_p99_s'] * 1e6:.0f} us",
             f"tick time median/p99 {summary['tick_time_median_s'] * 1e6:.0f} / "

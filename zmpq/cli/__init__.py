@@ -9,7 +9,7 @@ from collections.abc import Sequence
 
 from zmpq.exceptions import ZmpqError
 
-COMMANDS = ("robots", "stand")
+COMMANDS = ("robots", "stand", "walk")
 """Sub-command modules of :mod:`zmpq.cli`; each defines ``register(subparsers)``."""
 
 

@@ -80,11 +80,7 @@ class PinocchioPlant(Plant):
         )
         self.touchdown_height = touchdown_height
         self.cop_tolerance = cop_tolerance
-        self._q = (
-            biped.reference_configuration()
-            if q is None
-            else vector("q", q, biped.nq).copy()
-        )
+        self._q = biped.reference_configuration() if q is None else vector("q", q, biped.nq).copy()
         self._v = np.zeros(biped.nv) if v is None else vector("v", v, biped.nv).copy()
         self._time = 0.0
         self._tau = np.zeros(biped.nv)
@@ -94,6 +90,7 @@ class PinocchioPlant(Plant):
         self._datas = pin.StdVec_RigidConstraintData()
         self._prox = pin.ProximalSettings(1e-12, 1e-12, 0.0, 1)
         self._wrenches: dict[str, NDArray] = {}
+        self._local: dict[str, NDArray] = {}
         pin.framesForwardKinematics(self.model, self.data, self._q)
         self._min_trunk_height = (
             0.5 * self.data.oMf[self._trunk_id].translation[2]
@@ -145,8 +142,7 @@ class PinocchioPlant(Plant):
         landing = [
             side
             for side in sides
-            if side not in self._constraints
-            and self._sole_height(side) <= self.touchdown_height
+            if side not in self._constraints and self._sole_height(side) <= self.touchdown_height
         ]
         for side in landing:
             self._constraints[side] = self._anchor(side)
@@ -211,9 +207,7 @@ class PinocchioPlant(Plant):
         placement = self.data.oMf[self.biped.sole_frame_ids[side]]
         rotation = placement.rotation
         yaw = np.arctan2(rotation[1, 0], rotation[0, 0])
-        flat = pin.SE3(
-            pin.utils.rpyToMatrix(0.0, 0.0, yaw), placement.translation * [1, 1, 0]
-        )
+        flat = pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), placement.translation * [1, 1, 0])
         constraint = pin.RigidConstraintModel(
             pin.ContactType.CONTACT_6D,
             self.model,
@@ -251,41 +245,47 @@ class PinocchioPlant(Plant):
         for push in active:
             force = push.force_in_world
             lever = rotation @ np.asarray(push.point_in_trunk, dtype=float)  # [m]
-            self._tau += jacobian[:3].T @ force + jacobian[3:].T @ np.cross(
-                lever, force
-            )
+            self._tau += jacobian[:3].T @ force + jacobian[3:].T @ np.cross(lever, force)
 
     def _record_wrenches(self) -> None:
         self._wrenches = {}
+        self._local = {}
         for model, data in zip(self._models, self._datas, strict=True):
             placement = data.oMc1
-            force = placement.rotation @ data.contact_force.linear
-            moment = placement.rotation @ data.contact_force.angular
-            moment += np.cross(placement.translation, force)
+            local = data.contact_force.vector.copy()
+            force = placement.rotation @ local[:3]  # [N] world axes
+            moment = placement.rotation @ local[3:] + _cross(placement.translation, force)
             self._wrenches[model.name] = np.concatenate([force, moment])
-        self._local = {
-            m.name: d.contact_force.vector.copy()
-            for m, d in zip(self._models, self._datas, strict=True)
-        }
+            self._local[model.name] = local
 
     def _detect_fall(self) -> Fall | None:
+        half_length = 0.5 * self.biped.sole_length + self.cop_tolerance
+        half_width = 0.5 * self.biped.sole_width + self.cop_tolerance
         for side, local in self._local.items():
             if local[2] <= 0.0:
                 return Fall(self._time, f"negative normal force on the {side} sole")
-            cop = np.array([-local[4], local[3]]) / local[2]  # [m] sole frame
-            half = np.array([self.biped.sole_length, self.biped.sole_width]) / 2
-            if np.any(np.abs(cop) > half + self.cop_tolerance):
+            cop_x, cop_y = -local[4] / local[2], local[3] / local[2]  # [m] sole frame
+            if abs(cop_x) > half_length or abs(cop_y) > half_width:
                 return Fall(self._time, f"{side} sole CoP left the sole")
-        pin.framesForwardKinematics(self.model, self.data, self._q)
-        if self.data.oMf[self._trunk_id].translation[2] < self._min_trunk_height:
+        if self._trunk_height() < self._min_trunk_height:
             return Fall(self._time, "trunk below its minimum height")
         return None
+
+    def _trunk_height(self) -> float:
+        """Trunk height at the start of the last step (from its joint placements), in m."""
+        frame = self.model.frames[self._trunk_id]
+        return float(self.data.oMi[frame.parentJoint].act(frame.placement.translation)[2])
+
+
+def _cross(a: NDArray, b: NDArray) -> NDArray:
+    """Cross product of two 3-vectors (faster than ``np.cross`` on tiny arrays)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def _add_payload(model: pin.Model, frame_id: int, payload: Payload) -> None:
     frame = model.frames[frame_id]
     offset = frame.placement.act(np.asarray(payload.offset_in_trunk, dtype=float))
     sphere = pin.Inertia.FromSphere(payload.mass, payload.radius)
-    model.inertias[frame.parentJoint] += pin.Inertia(
-        payload.mass, offset, sphere.inertia
-    )
+    model.inertias[frame.parentJoint] += pin.Inertia(payload.mass, offset, sphere.inertia)

@@ -60,7 +60,7 @@ class StabilizerSettings:
     trunk_weight: float = 0.1
     posture_weight: float = 1e-3
     force_weight: float = 1e-7
-    min_normal_force: float = 1.0
+    min_normal_force: float = 10.0
     cop_inset: float = 0.008
     joint_limit_horizon: float = 0.05
     max_joint_acceleration: float = 1000.0
