@@ -4,13 +4,26 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import qpsolvers
+import scipy.sparse as sparse
 from numpy.typing import NDArray
 
 from zmpq.exceptions import UnknownChoiceError
 from zmpq.stabilizer.qp import StabilizerProblem
+
+BACKEND_OPTIONS: dict[str, dict[str, Any]] = {
+    "osqp": {
+        "eps_abs": 1e-7,
+        "eps_rel": 1e-7,
+        "polishing": True,
+        "max_iter": 20000,
+        "raise_error": False,
+    },
+}
+"""Options passed to a backend: OSQP gets tolerances tight enough for torques."""
 
 
 @dataclass(frozen=True)
@@ -48,7 +61,7 @@ def solve_qp(
     Args:
         problem: A QP from :func:`~zmpq.stabilizer.qp.build_qp`.
         solver: Backend name, one of ``qpsolvers.available_solvers``.
-        initvals: Warm start (used by OSQP; DAQP and quadprog ignore it).
+        initvals: Warm start (OSQP uses it; DAQP and quadprog ignore it).
 
     Raises:
         UnknownChoiceError: ``solver`` is not an installed backend.
@@ -56,7 +69,12 @@ def solve_qp(
     check_solver(solver)
     start = time.perf_counter()
     try:
-        result = qpsolvers.solve_problem(problem, solver=solver, initvals=initvals)
+        result = qpsolvers.solve_problem(
+            _for_backend(problem, solver),
+            solver=solver,
+            initvals=initvals,
+            **BACKEND_OPTIONS.get(solver, {}),
+        )
     except (ValueError, ArithmeticError, qpsolvers.QPError) as err:
         return _failure(problem, time.perf_counter() - start, f"{solver} error: {err}")
     elapsed = time.perf_counter() - start
@@ -76,6 +94,22 @@ def check_solver(solver: str) -> str:
     if solver not in qpsolvers.available_solvers:
         raise UnknownChoiceError("QP solver", solver, qpsolvers.available_solvers)
     return solver
+
+
+def _for_backend(problem: StabilizerProblem, solver: str) -> qpsolvers.Problem:
+    """The problem with sparse matrices for OSQP (its native format), else as is."""
+    if solver != "osqp":
+        return problem
+    return qpsolvers.Problem(
+        sparse.csc_matrix(problem.P),
+        problem.q,
+        sparse.csc_matrix(problem.G),
+        problem.h,
+        sparse.csc_matrix(problem.A),
+        problem.b,
+        problem.lb,
+        problem.ub,
+    )
 
 
 def _failure(problem: StabilizerProblem, elapsed: float, status: str) -> StabilizerSolution:
