@@ -7,7 +7,9 @@ from pathlib import Path
 
 from zmpq.biped import Biped
 from zmpq.exceptions import InvalidParameterError
+from zmpq.pattern import plan_walk
 from zmpq.plants.disturbances import AXES, Payload, Push
+from zmpq.plots.walk import plot_walk
 from zmpq.simulation import format_summary, save_result, simulate
 from zmpq.stabilizer.settings import StabilizerSettings
 
@@ -75,9 +77,6 @@ def parse_payload(text: str) -> Payload:
 
 def run(args: argparse.Namespace) -> int:
     """Plan, simulate, save the log, summary and plots, print the summary."""
-    from zmpq.pattern import plan_walk
-    from zmpq.plots.walk import plot_walk
-
     pushes = [parse_push(text) for text in args.push]
     payload = parse_payload(args.payload) if args.payload else None
     settings = StabilizerSettings(solver=args.solver)
