@@ -32,7 +32,12 @@ class ModelState:
         com_velocity: CoM velocity, in m/s.
         com_jacobian: ``(3, nv)``.
         com_drift: CoM acceleration at zero joint acceleration, in m/s^2.
+        torque_limits: Joint torque bounds ``(12,)`` from the URDF, in N m.
+        joint_lower_limits: Lower joint limits ``(12,)`` (module order), in rad.
+        joint_upper_limits: Upper joint limits ``(12,)``, in rad.
         sole_placements: ``transform_sole_to_world`` per side.
+        sole_rotations: Sole-to-world rotation ``(3, 3)`` per side.
+        sole_positions: Sole origin in the world ``(3,)`` per side, in m.
         sole_jacobians: ``(6, nv)`` per side.
         sole_drifts: Classical sole acceleration at zero joint acceleration ``(6,)``.
         sole_velocities: Sole spatial velocity ``(6,)`` in m/s and rad/s.
@@ -54,7 +59,12 @@ class ModelState:
         self._zero = np.zeros(self.nv)
         self._lower = np.tril_indices(self.nv, -1)
         self._trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
+        self.torque_limits = self.model.effortLimit[6:].copy()
+        self.joint_lower_limits = self.model.lowerPositionLimit[biped.joint_q_indices].copy()
+        self.joint_upper_limits = self.model.upperPositionLimit[biped.joint_q_indices].copy()
         self.sole_placements: dict[str, pin.SE3] = {}
+        self.sole_rotations: dict[str, NDArray] = {}
+        self.sole_positions: dict[str, NDArray] = {}
         self.sole_jacobians: dict[str, NDArray] = {}
         self.sole_drifts: dict[str, NDArray] = {}
         self.sole_velocities: dict[str, NDArray] = {}
@@ -81,7 +91,10 @@ class ModelState:
         self.com_drift = data.acom[0].copy()
         pin.updateFramePlacements(model, data)
         for side, frame_id in self.biped.sole_frame_ids.items():
-            self.sole_placements[side] = data.oMf[frame_id]
+            placement = data.oMf[frame_id]
+            self.sole_placements[side] = placement
+            self.sole_rotations[side] = placement.rotation
+            self.sole_positions[side] = placement.translation
             self.sole_jacobians[side] = pin.getFrameJacobian(model, data, frame_id, LWA)
             self.sole_drifts[side] = pin.getFrameClassicalAcceleration(
                 model, data, frame_id, LWA

@@ -37,6 +37,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import qpsolvers
@@ -44,7 +46,6 @@ from numpy.typing import NDArray
 
 from zmpq.stabilizer.model_state import ModelState
 from zmpq.stabilizer.settings import StabilizerSettings
-from zmpq.stabilizer.tasks.rotation import rotation_error_in_world, yaw_rotation
 from zmpq.stabilizer.tasks.task import Task
 from zmpq.walk_plan import WalkPlan
 
@@ -107,19 +108,44 @@ def build_qp(
         settings: Gains and limits.
     """
     nv = state.nv
+    template = _template(nv, len(state.stance), state.biped.friction, settings.min_normal_force)
     contact = contact_terms(state, settings.cop_inset)
-    n = nv + contact[0].shape[1]
     torque = _torque_map(state, contact[0])
     return StabilizerProblem(
-        cost=_cost(state, tasks, plan, tick, n),
+        cost=_cost(state, tasks, plan, tick, template.hessian.copy()),
         equalities=_equalities(state, contact[0], settings),
-        inequalities=_inequalities(state, torque, contact[0].shape[1], settings),
-        bounds=_bounds(state, n, settings),
+        inequalities=_inequalities(state, torque, template.inequalities.copy()),
+        bounds=_bounds(state, settings, template.lower.copy(), template.upper.copy()),
         contact=contact,
         torque=torque,
         stance=state.stance,
         nv=nv,
     )
+
+
+@dataclass(frozen=True)
+class _Template:
+    """The tick-independent parts of a QP layout (copied, never written)."""
+
+    hessian: NDArray
+    inequalities: NDArray
+    lower: NDArray
+    upper: NDArray
+
+
+@lru_cache(maxsize=16)
+def _template(nv: int, sides: int, mu: float, min_normal_force: float) -> _Template:
+    corners = CORNERS_PER_SOLE * sides
+    n = nv + 3 * corners
+    hessian = np.diag(np.full(n, REGULARIZATION))
+    inequalities = np.zeros((24 + 4 * corners, n))
+    friction = inequalities[24:, nv:].reshape(corners, 4, corners, 3)
+    friction[np.arange(corners), :, np.arange(corners)] = _pyramid(mu)
+    lower, upper = np.full(n, -UNBOUNDED), np.full(n, UNBOUNDED)
+    lower[nv + 2 :: 3] = min_normal_force
+    for array in (hessian, inequalities, lower, upper):
+        array.flags.writeable = False
+    return _Template(hessian, inequalities, lower, upper)
 
 
 def sole_corner_offsets(length: float, width: float, inset: float) -> NDArray:
@@ -137,47 +163,48 @@ def sole_corner_offsets(length: float, width: float, inset: float) -> NDArray:
 
 def contact_terms(state: ModelState, inset: float) -> tuple[NDArray, NDArray]:
     r"""Contact Jacobian transpose :math:`J_c^\top` and corners in the world."""
+    nv, sides = state.nv, len(state.stance)
+    if not sides:
+        return np.zeros((nv, 0)), np.zeros((0, 3))
     biped = state.biped
     offsets_in_sole = sole_corner_offsets(biped.sole_length, biped.sole_width, inset)
-    nv, sides = state.nv, len(state.stance)
-    jacobian_t = np.empty((nv, sides, CORNERS_PER_SOLE, 3))
-    corners = np.empty((sides, CORNERS_PER_SOLE, 3))
-    for i, side in enumerate(state.stance):
-        placement = state.sole_placements[side]
-        offsets = offsets_in_sole @ placement.rotation.T  # [m] world axes
-        jacobian = state.sole_jacobians[side]
-        moment_arm = (jacobian[3:].T @ _cross_matrices(offsets)).reshape(nv, CORNERS_PER_SOLE, 3)
-        jacobian_t[:, i] = moment_arm + jacobian[:3].T[:, np.newaxis, :]
-        corners[i] = offsets + placement.translation
-    return jacobian_t.reshape(nv, -1), corners.reshape(-1, 3)
+    rotations = np.array([state.sole_rotations[side] for side in state.stance])
+    origins = np.array([state.sole_positions[side] for side in state.stance])
+    jacobians = np.array([state.sole_jacobians[side] for side in state.stance])
+    offsets = offsets_in_sole @ rotations.transpose(0, 2, 1)  # (s, 4, 3) [m] world axes
+    # J_k^T f_k = J_lin^T f_k + J_ang^T (r_k x f_k) = (J_lin^T + J_ang^T [r_k]x) f_k
+    moment_arms = np.swapaxes(jacobians[:, 3:], 1, 2) @ _cross_matrices(offsets)
+    per_corner = moment_arms.reshape(sides, nv, CORNERS_PER_SOLE, 3)
+    per_corner += np.swapaxes(jacobians[:, :3], 1, 2)[:, :, np.newaxis, :]
+    jacobian_t = per_corner.transpose(1, 0, 2, 3).reshape(nv, -1)
+    return jacobian_t, (offsets + origins[:, np.newaxis, :]).reshape(-1, 3)
 
 
 def _cross_matrices(offsets: NDArray) -> NDArray:
-    """``[r_1]x ... [r_k]x`` side by side, shape ``(3, 3k)``."""
-    x, y, z = offsets[:, 0], offsets[:, 1], offsets[:, 2]
-    cross = np.zeros((3, len(offsets), 3))
-    cross[0, :, 1], cross[0, :, 2] = -z, y
-    cross[1, :, 0], cross[1, :, 2] = z, -x
-    cross[2, :, 0], cross[2, :, 1] = -y, x
-    return cross.reshape(3, -1)
+    """``[r_1]x ... [r_k]x`` side by side for each sole, shape ``(s, 3, 3k)``."""
+    x, y, z = offsets[..., 0], offsets[..., 1], offsets[..., 2]
+    cross = np.zeros((offsets.shape[0], 3, offsets.shape[1], 3))
+    cross[:, 0, :, 1], cross[:, 0, :, 2] = -z, y
+    cross[:, 1, :, 0], cross[:, 1, :, 2] = z, -x
+    cross[:, 2, :, 0], cross[:, 2, :, 1] = -y, x
+    return cross.reshape(offsets.shape[0], 3, -1)
 
 
 def _cost(
-    state: ModelState, tasks: Sequence[Task], plan: WalkPlan, tick: int, n: int
+    state: ModelState, tasks: Sequence[Task], plan: WalkPlan, tick: int, hessian: NDArray
 ) -> tuple[NDArray, NDArray]:
+    n, nv = len(hessian), state.nv
     rows: dict[str, list[NDArray]] = {"acceleration": [], "force": []}
     targets: dict[str, list[NDArray]] = {"acceleration": [], "force": []}
     for task in tasks:
         matrix, target = task.residual(state, plan, tick)
-        scale = math.sqrt(task.weight)
+        scale = math.sqrt(task.weight)  # [sqrt(cost) / unit]
         rows[task.block].append(scale * matrix)
         targets[task.block].append(scale * target)
-    hessian = np.zeros((n, n))
-    hessian.flat[:: n + 1] = REGULARIZATION
     linear = np.zeros(n)
-    for block, columns in (("acceleration", slice(0, state.nv)), ("force", slice(state.nv, n))):
-        if rows[block] and columns.start < n:
-            stacked = np.vstack(rows[block])  # [sqrt(cost) / unit]
+    for block, columns in (("acceleration", slice(0, nv)), ("force", slice(nv, n))):
+        if rows[block] and n > columns.start:
+            stacked = np.vstack(rows[block])
             hessian[columns, columns] += stacked.T @ stacked
             linear[columns] -= stacked.T @ np.concatenate(targets[block])
     return hessian, linear
@@ -203,40 +230,29 @@ def stance_sole_acceleration(state: ModelState, side: str, settings: StabilizerS
     r"""Stabilising acceleration :math:`a_s^* = -K_d \nu_s - K_p e_s` of a stance sole.
 
     The error :math:`e_s` holds the sole height above the ground ``z = 0`` (m)
-    and its tilt (rad, roll and pitch as a rotation vector); the horizontal
-    position and the yaw where the foot landed are kept, not corrected.
+    and its tilt :math:`e_z \times n` (rad for small angles, :math:`n` the sole
+    normal); the horizontal position and the yaw where the foot landed are
+    kept, not corrected.
     """
-    placement = state.sole_placements[side]
-    rotation = placement.rotation
-    flat = yaw_rotation(math.atan2(rotation[1, 0], rotation[0, 0]))
-    error = np.zeros(6)
-    error[2] = placement.translation[2]
-    error[3:] = -rotation_error_in_world(flat, rotation)
-    return (
-        -settings.contact_damping * state.sole_velocities[side] - settings.contact_stiffness * error
-    )
+    normal = state.sole_rotations[side][:, 2]
+    error = np.array([0.0, 0.0, state.sole_positions[side][2], -normal[1], normal[0], 0.0])
+    velocity = state.sole_velocities[side]
+    return -settings.contact_damping * velocity - settings.contact_stiffness * error
 
 
 def _torque_map(state: ModelState, jacobian_t: NDArray) -> tuple[NDArray, NDArray]:
     r"""Actuated rows :math:`\tau = [M_a, -(J_c^\top)_a] x + h_a` of the dynamics."""
-    return np.hstack([state.mass_matrix[6:], -jacobian_t[6:]]), state.nonlinear_effects[6:].copy()
+    matrix = np.hstack([state.mass_matrix[6:], -jacobian_t[6:]])
+    return matrix, state.nonlinear_effects[6:].copy()
 
 
 def _inequalities(
-    state: ModelState,
-    torque_map: tuple[NDArray, NDArray],
-    nf: int,
-    settings: StabilizerSettings,
+    state: ModelState, torque_map: tuple[NDArray, NDArray], matrix: NDArray
 ) -> tuple[NDArray, NDArray]:
-    nv = state.nv
     torque, bias = torque_map
-    limit = state.model.effortLimit[6:]
-    corners = nf // 3
-    matrix = np.zeros((24 + 4 * corners, nv + nf))
+    limit = state.torque_limits
     matrix[:12], matrix[12:24] = torque, -torque
-    friction = matrix[24:, nv:].reshape(corners, 4, corners, 3)
-    friction[np.arange(corners), :, np.arange(corners)] = _pyramid(state.biped.friction)
-    vector = np.zeros(matrix.shape[0])
+    vector = np.zeros(len(matrix))
     vector[:12], vector[12:24] = limit - bias, limit + bias
     return matrix, vector
 
@@ -254,15 +270,15 @@ def _pyramid(mu: float) -> NDArray:
     )
 
 
-def _bounds(state: ModelState, n: int, settings: StabilizerSettings) -> tuple[NDArray, NDArray]:
-    lower, upper = np.full(n, -UNBOUNDED), np.full(n, UNBOUNDED)
-    lower[state.nv + 2 :: 3] = settings.min_normal_force
+def _bounds(
+    state: ModelState, settings: StabilizerSettings, lower: NDArray, upper: NDArray
+) -> tuple[NDArray, NDArray]:
     q_idx, v_idx = state.biped.joint_q_indices, state.biped.joint_v_indices
     horizon = settings.joint_limit_horizon  # [s]
     coast = state.q[q_idx] + state.v[v_idx] * horizon  # [rad]
     scale = 2.0 / horizon**2  # [1/s^2]
     cap = settings.max_joint_acceleration
-    low = np.clip(scale * (state.model.lowerPositionLimit[q_idx] - coast), -cap, cap)
-    high = np.clip(scale * (state.model.upperPositionLimit[q_idx] - coast), -cap, cap)
+    low = np.clip(scale * (state.joint_lower_limits - coast), -cap, cap)
+    high = np.clip(scale * (state.joint_upper_limits - coast), -cap, cap)
     lower[v_idx], upper[v_idx] = np.minimum(low, high), np.maximum(low, high)
     return lower, upper

@@ -40,14 +40,15 @@ class SwingFootTask(Task):
     ) -> NDArray:
         """Desired spatial acceleration ``(6,)`` of a swing sole (world axes)."""
         foot = plan.foot(side)
-        placement = state.sole_placements[side]
         velocity = state.sole_velocities[side]
         linear = (
             foot.acceleration[tick]
-            + self.stiffness * (foot.position[tick] - placement.translation)
+            + self.stiffness * (foot.position[tick] - state.sole_positions[side])
             + self.damping * (foot.velocity[tick] - velocity[:3])
         )
-        rotation_error = rotation_error_in_world(yaw_rotation(foot.yaw[tick]), placement.rotation)
+        rotation_error = rotation_error_in_world(
+            yaw_rotation(foot.yaw[tick]), state.sole_rotations[side]
+        )
         angular_velocity_error = -velocity[3:].copy()
         angular_velocity_error[2] += foot.yaw_rate[tick]
         angular = self.stiffness * rotation_error + self.damping * angular_velocity_error
