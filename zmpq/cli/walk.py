@@ -12,6 +12,7 @@ from zmpq.plants.disturbances import AXES, Payload, Push
 from zmpq.plots.walk import plot_walk
 from zmpq.simulation import format_summary, save_result, simulate
 from zmpq.stabilizer.settings import StabilizerSettings
+from zmpq.stabilizer.solve import check_solver
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     """Plan, simulate, save the log, summary and plots, print the summary."""
     pushes = [parse_push(text) for text in args.push]
     payload = parse_payload(args.payload) if args.payload else None
-    settings = StabilizerSettings(solver=args.solver)
+    settings = StabilizerSettings(solver=check_solver(args.solver))
     biped = Biped.load(args.robot)
     plan = plan_walk(biped, steps=args.steps, step_length=args.step_length, dt=args.dt)
     result = simulate(
