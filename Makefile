@@ -17,6 +17,7 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(BIN)/zmpq robots
 	$(BIN)/zmpq stand --robot talos
+	$(BIN)/zmpq walk --robot talos --steps 20 --step-length 0.2 --push 4.0:y:80:0.1 --out $(OUT)/walk
 
 lint: $(STAMP)
 	$(BIN)/ruff check zmpq tests bench examples
