@@ -148,10 +148,11 @@ def _template(nv: int, sides: int, mu: float, min_normal_force: float) -> _Templ
     return _Template(hessian, inequalities, lower, upper)
 
 
+@lru_cache(maxsize=16)
 def sole_corner_offsets(length: float, width: float, inset: float) -> NDArray:
-    """Corners ``(4, 3)`` of a sole shrunk by ``inset``, in the sole frame, in m."""
+    """Corners ``(4, 3)`` of a sole shrunk by ``inset``, in the sole frame, in m (read-only)."""
     half_l, half_w = 0.5 * length - inset, 0.5 * width - inset
-    return np.array(
+    corners = np.array(
         [
             [half_l, half_w, 0.0],
             [-half_l, half_w, 0.0],
@@ -159,6 +160,8 @@ def sole_corner_offsets(length: float, width: float, inset: float) -> NDArray:
             [half_l, -half_w, 0.0],
         ]
     )
+    corners.flags.writeable = False
+    return corners
 
 
 def contact_terms(state: ModelState, inset: float) -> tuple[NDArray, NDArray]:
@@ -194,19 +197,14 @@ def _cost(
     state: ModelState, tasks: Sequence[Task], plan: WalkPlan, tick: int, hessian: NDArray
 ) -> tuple[NDArray, NDArray]:
     n, nv = len(hessian), state.nv
-    rows: dict[str, list[NDArray]] = {"acceleration": [], "force": []}
-    targets: dict[str, list[NDArray]] = {"acceleration": [], "force": []}
-    for task in tasks:
-        matrix, target = task.residual(state, plan, tick)
-        scale = math.sqrt(task.weight)  # [sqrt(cost) / unit]
-        rows[task.block].append(scale * matrix)
-        targets[task.block].append(scale * target)
     linear = np.zeros(n)
-    for block, columns in (("acceleration", slice(0, nv)), ("force", slice(nv, n))):
-        if rows[block] and n > columns.start:
-            stacked = np.vstack(rows[block])
-            hessian[columns, columns] += stacked.T @ stacked
-            linear[columns] -= stacked.T @ np.concatenate(targets[block])
+    blocks = {
+        "acceleration": (hessian[:nv, :nv], linear[:nv]),
+        "force": (hessian[nv:, nv:], linear[nv:]),
+    }
+    for task in tasks:
+        if task.block == "acceleration" or n > nv:
+            task.add_cost(*blocks[task.block], state, plan, tick)
     return hessian, linear
 
 

@@ -44,3 +44,16 @@ class PostureTask(Task):
         error = self._posture - state.q[self._q_indices]  # [rad]
         target = self.stiffness * error - self.damping * state.v[self._v_indices]
         return self._selection, target
+
+    def add_cost(
+        self,
+        hessian: NDArray,
+        linear: NDArray,
+        state: ModelState,
+        plan: WalkPlan,
+        tick: int,
+    ) -> None:
+        """Add ``w S^T S`` (a diagonal) and ``-w S^T b``, without products."""
+        _, target = self.residual(state, plan, tick)
+        hessian[self._v_indices, self._v_indices] += self.weight
+        linear[self._v_indices] -= self.weight * target
