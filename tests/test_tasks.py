@@ -72,7 +72,8 @@ def test_swing_task_pulls_the_foot_to_its_reference(talos: Biped, state: ModelSt
     lifted = plan.left_foot.position + np.array([0.0, 0.0, 0.05])
     ticks = len(plan)
     foot = FootTrajectory.still(lifted[0], 0.1, ticks)
-    plan = WalkPlan(**{**plan.__dict__, "left_foot": foot})
+    swinging = np.full(ticks, "right")
+    plan = WalkPlan(**{**plan.__dict__, "left_foot": foot, "contact": swinging})
     task = SwingFootTask(1.0, stiffness=400.0, damping=40.0)
     target = task.desired_acceleration(state, plan, 0, "left")
     np.testing.assert_allclose(target[:3], [0.0, 0.0, 400.0 * 0.05], atol=1e-9)
@@ -83,6 +84,16 @@ def test_swing_task_pulls_the_foot_to_its_reference(talos: Biped, state: ModelSt
     )
     matrix, _ = task.residual(state, plan, 0)
     assert matrix.shape == (6, talos.nv)
+
+
+def test_a_late_foot_keeps_descending(talos: Biped, state: ModelState) -> None:
+    q = talos.reference_configuration()
+    v = np.zeros(talos.nv)
+    state.update(q, v, ("right",))  # the plan says double support: the left foot is late
+    task = SwingFootTask(1.0, stiffness=400.0, damping=40.0, landing_speed=0.05)
+    target = task.desired_acceleration(state, plan_at(talos, q), 0, "left")
+    vertical_velocity = state.sole_velocities["left"][2]
+    assert target[2] == pytest.approx(40.0 * (-0.05 - vertical_velocity))
 
 
 def test_swing_task_is_idle_in_double_support(talos: Biped, state: ModelState) -> None:

@@ -13,7 +13,8 @@ where it touched down. ``pin.constraintDynamics`` solves
 state is integrated with semi-implicit Euler at ``dt`` (1 kHz by default).
 A sole touches down when the walk wants it on the ground and it is within
 ``touchdown_height`` of it; the impact is plastic (``pin.impulseDynamics``
-with zero restitution). A sole lifts off when the walk releases it.
+with zero restitution). A sole lifts off when the walk releases it, unless
+it is the last one on the ground.
 """
 
 from __future__ import annotations
@@ -133,12 +134,12 @@ class PinocchioPlant(Plant):
         return {side: c.joint2_placement for side, c in self._constraints.items()}
 
     def set_planned_contacts(self, sides: tuple[str, ...]) -> None:
-        """Lift off soles not in ``sides``; touch down those that reach the ground."""
-        changed = False
-        for side in SIDES:
-            if side not in sides and side in self._constraints:
-                del self._constraints[side]
-                changed = True
+        """Touch down the soles of ``sides`` that reach the ground; lift off the others.
+
+        A sole lifts off only if another sole stays on the ground: when the
+        planned touchdown is late, the stance foot keeps carrying the robot
+        (the controller, which uses :attr:`contacts`, keeps it as stance).
+        """
         landing = [
             side
             for side in sides
@@ -146,7 +147,13 @@ class PinocchioPlant(Plant):
         ]
         for side in landing:
             self._constraints[side] = self._anchor(side)
-        if changed or landing:
+        leaving = [side for side in self.contacts if side not in sides]
+        if leaving and len(leaving) < len(self._constraints):
+            for side in leaving:
+                del self._constraints[side]
+        else:
+            leaving = []
+        if leaving or landing:
             self._rebuild()
         if landing:
             self._v = pin.impulseDynamics(

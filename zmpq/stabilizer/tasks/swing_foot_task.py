@@ -24,16 +24,24 @@ class SwingFootTask(Task):
         K_p \log(R_z(\psi^*) R^\top) + K_d (\dot\psi^* e_z - \omega) \end{bmatrix},
         \qquad \lVert J \ddot q + \dot J \dot q - a^* \rVert^2 .
 
+    A foot that the plan already puts on the ground but that has not touched
+    it yet (late touchdown) keeps descending: its vertical row becomes
+    :math:`K_d (-v_{land} - \dot p_z)`.
+
     Args:
         weight: Task weight.
         stiffness: :math:`K_p`, in 1/s^2.
         damping: :math:`K_d`, in 1/s.
+        landing_speed: :math:`v_{land}`, in m/s.
     """
 
-    def __init__(self, weight: float, stiffness: float, damping: float) -> None:
+    def __init__(
+        self, weight: float, stiffness: float, damping: float, landing_speed: float = 0.05
+    ) -> None:
         super().__init__(weight)
         self.stiffness = stiffness
         self.damping = damping
+        self.landing_speed = landing_speed
 
     def desired_acceleration(
         self, state: ModelState, plan: WalkPlan, tick: int, side: str
@@ -46,6 +54,8 @@ class SwingFootTask(Task):
             + self.stiffness * (foot.position[tick] - state.sole_positions[side])
             + self.damping * (foot.velocity[tick] - velocity[:3])
         )
+        if side in plan.support_sides(tick):  # late touchdown: keep descending
+            linear[2] = self.damping * (-self.landing_speed - velocity[2])
         rotation_error = rotation_error_in_world(
             yaw_rotation(foot.yaw[tick]), state.sole_rotations[side]
         )
