@@ -119,6 +119,8 @@ def test_a_lifted_foot_waits_to_touch_down(talos: Biped) -> None:
     plant._q[talos.joint_q_indices[3]] += 0.3  # bend the left knee: sole lifts
     plant.set_planned_contacts(("left", "right"))
     assert plant.contacts == ("right",)
+    plant.set_planned_contacts(("left",))  # the last sole on the ground stays
+    assert plant.contacts == ("right",)
 
 
 def test_zero_torques_fall_and_say_why(talos: Biped) -> None:
