@@ -22,6 +22,7 @@ from zmpq.plants.disturbances import Payload, Push
 from zmpq.plants.pinocchio_plant import PinocchioPlant
 from zmpq.plants.plant import Plant
 from zmpq.stabilizer.settings import StabilizerSettings
+from zmpq.stabilizer.solve import StabilizerSolution
 from zmpq.stabilizer.stabilizer import Stabilizer
 from zmpq.support import SupportPolygon
 from zmpq.walk_plan import WalkPlan
@@ -131,7 +132,7 @@ class _Recorder:
         plan: WalkPlan,
         plant: Plant,
         stabilizer: Stabilizer,
-        solution: Any,
+        solution: StabilizerSolution,
         tick_time: float,
     ) -> None:
         self.q[tick], self.v[tick] = plant.q, plant.v

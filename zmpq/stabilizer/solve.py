@@ -49,8 +49,8 @@ class StabilizerSolution:
 
     @property
     def accelerations(self) -> NDArray:
-        """Generalized accelerations ``(nv,)``, in m/s^2 and rad/s^2."""
-        return self.x[:18]
+        """Generalized accelerations ``(nv,)``, in m/s^2 and rad/s^2 (empty if not found)."""
+        return self.x[: len(self.x) - self.forces.size] if self.found else self.x
 
 
 def solve_qp(
