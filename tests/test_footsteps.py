@@ -13,7 +13,8 @@ from zmpq.footsteps import (
     FootstepPlan,
     WalkParameters,
     plan_footsteps,
-    rectangles_overlap,
+    polygons_overlap,
+    walking_frame,
 )
 
 LENGTH, WIDTH = 0.2, 0.1
@@ -93,13 +94,13 @@ def test_overlapping_steps_raise() -> None:
         _plan(steps=3, step_width=0.05)
 
 
-def test_rectangles_overlap_against_hand_cases() -> None:
+def test_polygons_overlap_against_hand_cases() -> None:
     square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
-    assert rectangles_overlap(square, square + 0.5)
-    assert not rectangles_overlap(square, square + np.array([1.5, 0.0]))
+    assert polygons_overlap(square, square + 0.5)
+    assert not polygons_overlap(square, square + np.array([1.5, 0.0]))
     diamond = np.array([[2.1, 0.5], [2.6, 0.0], [3.1, 0.5], [2.6, 1.0]]) - [1.0, 0.0]
-    assert not rectangles_overlap(square, diamond + np.array([0.1, 0.0]))
-    assert rectangles_overlap(square, diamond - np.array([0.2, 0.0]))
+    assert not polygons_overlap(square, diamond + np.array([0.1, 0.0]))
+    assert polygons_overlap(square, diamond - np.array([0.2, 0.0]))
 
 
 def test_footstep_round_trips_its_placement() -> None:
@@ -137,3 +138,46 @@ def test_invalid_walk_parameters(kwargs: dict[str, object], message: str) -> Non
 def test_unknown_first_side() -> None:
     with pytest.raises(UnknownChoiceError, match="unknown first side 'middle'; known: left, right"):
         WalkParameters(first_side="middle")
+
+
+@pytest.mark.parametrize(
+    ("step_length", "sideways", "steps"), [(0.2, 0.0, 5), (0.0, 0.04, 4), (0.15, -0.03, 6)]
+)
+def test_matches_placo_repetitive_planner_without_turning(
+    step_length: float, sideways: float, steps: int
+) -> None:
+    """PlaCo's FootstepsPlannerRepetitive places the same landings when not turning."""
+    import placo
+
+    parameters = placo.HumanoidParameters()
+    parameters.feet_spacing = 0.18
+    parameters.foot_length, parameters.foot_width = LENGTH, WIDTH
+    parameters.walk_max_dx_forward = parameters.walk_max_dy = parameters.walk_max_dtheta = 1.0
+    parameters.walk_dtheta_spacing = 0.0
+    planner = placo.FootstepsPlannerRepetitive(parameters)
+    planner.configure(step_length, sideways, 0.0, steps)
+    ours = _plan(steps=steps, step_length=step_length, sideways=sideways)
+    flying = placo.HumanoidRobot_Side.names[ours.steps[0].side]
+    theirs = planner.plan(
+        flying, LEFT.transform_sole_to_world.homogeneous, RIGHT.transform_sole_to_world.homogeneous
+    )
+    assert len(theirs) == len(ours.steps) + 2
+    for mine, placo_step in zip(ours.steps, list(theirs)[2:], strict=True):
+        assert str(placo_step.side).endswith(mine.side)
+        np.testing.assert_allclose(np.array(placo_step.frame)[:3, 3], mine.position, atol=1e-12)
+
+
+def test_period_longer_than_a_phase_is_rejected() -> None:
+    plan = _plan(steps=2, double_support_duration=0.1)
+    with pytest.raises(
+        InvalidParameterError, match=r"`dt` must be <= the shortest phase \(0.1 s\)"
+    ):
+        plan.phase_ticks(0.3)
+
+
+def test_walking_frame_is_midway_with_the_mean_yaw() -> None:
+    left = Footstep("left", np.array([0.1, 0.2, 0.0]), 3.0)
+    right = Footstep("right", np.array([0.3, 0.0, 0.0]), -3.0)
+    x, y, yaw = walking_frame(left, right)
+    assert (x, y) == pytest.approx((0.2, 0.1))
+    assert abs(yaw) == pytest.approx(np.pi)  # the mean of +-3 rad, across the wrap

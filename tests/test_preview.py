@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from zmpq.biped import Biped
 from zmpq.exceptions import InvalidInputError, InvalidParameterError
 from zmpq.preview import (
     DEFAULT_COM_HEIGHT,
@@ -14,6 +15,7 @@ from zmpq.preview import (
     PreviewGains,
     cart_table_matrices,
     preview_trajectory,
+    startup_window,
 )
 from zmpq.zmp import GRAVITY
 
@@ -155,5 +157,63 @@ def test_bad_reference_and_window_shapes(gains: PreviewGains) -> None:
     with pytest.raises(InvalidInputError, match="initial_state"):
         preview_trajectory(gains, np.zeros((10, 2)), np.zeros(3))
     controller = PreviewController(gains, np.zeros((3, 2)))
-    with pytest.raises(InvalidParameterError, match="zmp_preview"):
+    with pytest.raises(InvalidInputError, match="`zmp_preview` must have 321 rows"):
         controller.step(np.zeros((5, 2)))
+    with pytest.raises(InvalidInputError, match="initial_state"):
+        PreviewController(gains, np.full((3, 2), np.nan))
+
+
+def test_gains_for_a_biped_use_its_com_height(talos: Biped) -> None:
+    gains = PreviewGains.for_biped(talos, dt=0.01)
+    q = talos.reference_configuration()
+    assert gains.com_height == pytest.approx(talos.com(q)[2])  # soles at z = 0
+    assert (gains.dt, gains.preview_ticks) == (0.01, 160)
+
+
+@pytest.mark.parametrize("startup", [1, 100, 250])
+def test_startup_preview_matches_the_streaming_controller(
+    gains: PreviewGains, startup: int
+) -> None:
+    reference = _walk_like_reference(gains.dt)[:900]
+    whole = preview_trajectory(gains, reference, startup_ticks=startup)
+    horizon = gains.preview_ticks
+    padded = np.vstack([reference, np.repeat(reference[-1:], horizon, axis=0)])
+    controller = PreviewController(gains, whole.com[0])
+    for tick in range(len(reference)):
+        np.testing.assert_allclose(controller.state, whole.com[tick], atol=1e-9)
+        window = startup_window(padded[tick : tick + horizon + 1], min(horizon, startup + tick))
+        controller.step(window)
+
+
+def test_startup_removes_the_kick_of_a_late_start(gains: PreviewGains) -> None:
+    """A weight shift 0.8 s after a start at rest: the growing preview stays closer."""
+    reference = _walk_like_reference(gains.dt)[round(0.8 / gains.dt) :]
+    kajita = preview_trajectory(gains, reference)
+    growing = preview_trajectory(gains, reference, startup_ticks=round(0.8 / gains.dt))
+    standing = slice(0, round(0.8 / gains.dt))
+    kick = np.abs(kajita.zmp[standing] - reference[standing]).max()
+    gentle = np.abs(growing.zmp[standing] - reference[standing]).max()
+    assert gentle < kick / 3
+    full = round(DEFAULT_HORIZON / gains.dt)
+    np.testing.assert_allclose(growing.com[full:, 0], kajita.com[full:, 0], atol=2e-3)
+
+
+def test_tail_gain_is_the_rest_of_the_preview_series(gains: PreviewGains) -> None:
+    """Closed-form tail = the gains a 60 s horizon adds; all gains sum to -G_x[0]."""
+    long = PreviewGains.compute(horizon=60.0)
+    np.testing.assert_allclose(long.preview[: gains.preview_ticks], gains.preview, atol=1e-9)
+    assert gains.tail == pytest.approx(long.preview[gains.preview_ticks :].sum(), rel=1e-9)
+    assert gains.window.sum() == pytest.approx(-gains.state[0], rel=1e-9)
+    assert PreviewGains.compute(hold_beyond_horizon=False).tail == 0.0
+
+
+def test_plan_does_not_depend_on_the_world_origin(gains: PreviewGains) -> None:
+    reference = _walk_like_reference(gains.dt)
+    shift = np.array([10.0, -4.0])
+    here = preview_trajectory(gains, reference)
+    there = preview_trajectory(gains, reference + shift)
+    np.testing.assert_allclose(there.com[:, 0] - shift, here.com[:, 0], atol=1e-8)
+    np.testing.assert_allclose(there.com[:, 1:], here.com[:, 1:], atol=1e-7)
+    kajita = PreviewGains.compute(hold_beyond_horizon=False)
+    drift = preview_trajectory(kajita, reference + shift).zmp - shift
+    assert np.abs(drift - preview_trajectory(kajita, reference).zmp).max() > 0.1

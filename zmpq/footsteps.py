@@ -10,9 +10,9 @@ current walking frame,
     W_{k+1} = W_k \, T(\delta x, \delta y)\, R_z(\delta\theta),
 
 and the swing foot lands at :math:`W_{k+1}\,T(0, \pm w/2)` (``+`` for the
-left foot), :math:`w` being the step width. Step :math:`k` lifts the foot
-that is behind, so feet alternate; the last step brings the swing foot
-beside the other one, and the walk ends standing. A walk of ``n`` steps
+left foot), :math:`w` being the step width. Feet alternate, the first to
+swing being the one on the side the walk moves or turns towards; the last
+step brings the swing foot beside the other one, and the walk ends standing. A walk of ``n`` steps
 advances the walking frame ``n - 1`` times.
 
 The timeline is: an initial standing phase (double support), then per step
@@ -210,10 +210,18 @@ class FootstepPlan:
         """``(len(phases) + 1,)`` tick index where each phase starts, then the end.
 
         Phase boundaries are rounded to the nearest tick of period ``dt`` (s).
+
+        Raises:
+            InvalidParameterError: ``dt`` not positive, or so long that a
+                phase would get no tick.
         """
         positive("dt", dt)
         boundaries = [phase.start for phase in self.phases] + [self.duration]
-        return np.round(np.array(boundaries) / dt).astype(int)
+        ticks = np.round(np.array(boundaries) / dt).astype(int)
+        if np.any(np.diff(ticks) < 1):
+            shortest = min(phase.duration for phase in self.phases)
+            raise InvalidParameterError("dt", dt, f"<= the shortest phase ({shortest} s)")
+        return ticks
 
     def contact(self, dt: float) -> NDArray:
         """``(N,)`` contact phase per tick of period ``dt`` (s)."""
@@ -270,16 +278,26 @@ def plan_footsteps(
     )
 
 
-def _walking_frames(
-    left: Footstep, right: Footstep, parameters: WalkParameters
-) -> list[tuple[float, float, float]]:
-    """Walking frames ``(x, y, yaw)``: initial, then one per landing."""
+def walking_frame(left: Footstep, right: Footstep) -> tuple[float, float, float]:
+    """The walking frame ``(x, y, yaw)`` of a stance.
+
+    ``(x, y)`` is the point midway between the sole origins, in m; ``yaw`` the
+    mean yaw of the feet, in rad.
+    """
     x, y = 0.5 * (left.position[:2] + right.position[:2])
     yaw = math.atan2(
         math.sin(left.yaw) + math.sin(right.yaw),
         math.cos(left.yaw) + math.cos(right.yaw),
     )
-    frames = [(float(x), float(y), yaw)]
+    return float(x), float(y), yaw
+
+
+def _walking_frames(
+    left: Footstep, right: Footstep, parameters: WalkParameters
+) -> list[tuple[float, float, float]]:
+    """Walking frames ``(x, y, yaw)``: initial, then one per landing."""
+    x, y, yaw = walking_frame(left, right)
+    frames = [(x, y, yaw)]
     for _ in range(parameters.steps - 1):
         c, s = math.cos(yaw), math.sin(yaw)
         x += c * parameters.step_length - s * parameters.sideways
@@ -306,7 +324,7 @@ def _other(side: str) -> str:
 def _check_overlap(
     index: int, landing: Footstep, stance: Footstep, length: float, width: float
 ) -> None:
-    if rectangles_overlap(landing.corners(length, width), stance.corners(length, width)):
+    if polygons_overlap(landing.corners(length, width), stance.corners(length, width)):
         raise InvalidParameterError(
             f"step {index + 1} ({landing.side} foot)",
             landing.position[:2].round(4).tolist(),
@@ -315,7 +333,7 @@ def _check_overlap(
         )
 
 
-def rectangles_overlap(first: NDArray, second: NDArray) -> bool:
+def polygons_overlap(first: NDArray, second: NDArray) -> bool:
     """Whether two convex polygons ``(k, 2)`` (CCW) overlap (separating axes)."""
     for polygon in (first, second):
         edges = np.roll(polygon, -1, axis=0) - polygon

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from zmpq.exceptions import InvalidParameterError
-from zmpq.footsteps import Footstep, FootstepPlan, Phase
+from zmpq.footsteps import Footstep, FootstepPlan, Phase, walking_frame
 from zmpq.support import SupportPolygon
 from zmpq.validation import positive, vector
 
@@ -107,13 +107,13 @@ def zmp_reference(
     margin = _check_margin(margin, plan)
     offset = _check_offset(vector("zmp_offset", zmp_offset, 2), margin, plan)
     standing = vector("standing_offset", standing_offset, 2)
-    anchors = [_anchor(phase, offset, standing) for phase in plan.phases]
+    leaving, reaching = _endpoints(plan, offset, standing)
     ticks = plan.phase_ticks(dt)
-    zmp = np.empty((ticks[-1], 2))
-    for index in range(len(plan.phases)):
-        start, stop = ticks[index], ticks[index + 1]
-        zmp[start:stop] = _phase_zmp(index, anchors, stop - start, plan, offset, standing)
-    phase_index = np.repeat(np.arange(len(plan.phases)), np.diff(ticks))
+    counts = np.diff(ticks)
+    phase_index = np.repeat(np.arange(len(plan.phases)), counts)
+    elapsed = np.arange(ticks[-1]) - ticks[phase_index] + 1.0
+    fraction = (elapsed / counts[phase_index])[:, None]
+    zmp = leaving[phase_index] + fraction * (reaching - leaving)[phase_index]
     reference = ZmpReference(
         dt, np.arange(ticks[-1]) * dt, zmp, plan.contact(dt), phase_index, margin, plan
     )
@@ -142,13 +142,9 @@ def _check_offset(offset: NDArray, margin: float, plan: FootstepPlan) -> NDArray
 
 
 def _standing_point(left: Footstep, right: Footstep, offset: NDArray) -> NDArray:
-    yaw = math.atan2(
-        math.sin(left.yaw) + math.sin(right.yaw),
-        math.cos(left.yaw) + math.cos(right.yaw),
-    )
+    x, y, yaw = walking_frame(left, right)
     c, s = math.cos(yaw), math.sin(yaw)
-    middle = 0.5 * (left.position[:2] + right.position[:2])
-    return middle + np.array([c * offset[0] - s * offset[1], s * offset[0] + c * offset[1]])
+    return np.array([x + c * offset[0] - s * offset[1], y + s * offset[0] + c * offset[1]])
 
 
 def _anchor(phase: Phase, offset: NDArray, standing: NDArray) -> NDArray | None:
@@ -162,25 +158,22 @@ def _anchor(phase: Phase, offset: NDArray, standing: NDArray) -> NDArray | None:
     return stance.point([offset[0], inward * offset[1]])
 
 
-def _phase_zmp(
-    index: int,
-    anchors: list[NDArray | None],
-    ticks: int,
-    plan: FootstepPlan,
-    offset: NDArray,
-    standing: NDArray,
-) -> NDArray:
-    anchor = anchors[index]
-    if anchor is not None:
-        return np.tile(anchor, (ticks, 1))
-    before = anchors[index - 1] if index > 0 else None
-    after = anchors[index + 1] if index + 1 < len(anchors) else None
-    if before is None:
-        before = _standing_point(plan.initial["left"], plan.initial["right"], standing)
-    if after is None:
-        after = _standing_point(plan.final["left"], plan.final["right"], standing)
-    fraction = (np.arange(ticks) + 1.0) / ticks
-    return before + fraction[:, None] * (after - before)
+def _endpoints(plan: FootstepPlan, offset: NDArray, standing: NDArray) -> tuple[NDArray, NDArray]:
+    """``(P, 2)`` ZMP where each phase starts and ends (equal unless moving)."""
+    anchors = [_anchor(phase, offset, standing) for phase in plan.phases]
+    first = _standing_point(plan.initial["left"], plan.initial["right"], standing)
+    last = _standing_point(plan.final["left"], plan.final["right"], standing)
+    leaving, reaching = [], []
+    for index, anchor in enumerate(anchors):
+        if anchor is not None:
+            leaving.append(anchor)
+            reaching.append(anchor)
+            continue
+        before = anchors[index - 1] if index > 0 else None
+        after = anchors[index + 1] if index + 1 < len(anchors) else None
+        leaving.append(first if before is None else before)
+        reaching.append(last if after is None else after)
+    return np.array(leaving), np.array(reaching)
 
 
 def _check_standing(reference: ZmpReference) -> None:
