@@ -125,6 +125,7 @@ class _Recorder:
         self.times = np.zeros((ticks, 2))
         self._polygon_key: tuple[Any, ...] = ()
         self._polygon: SupportPolygon | None = None
+        self._extent = np.full(4, np.nan)
 
     def before_step(
         self,
@@ -149,8 +150,7 @@ class _Recorder:
         self.zmp_measured[tick] = plant.measured_zmp()
         polygon = self._support_polygon(plant, stance)
         if polygon is not None:
-            self.extent[tick, :2] = polygon.vertices.min(axis=0)
-            self.extent[tick, 2:] = polygon.vertices.max(axis=0)
+            self.extent[tick] = self._extent
         for column, zmp in enumerate((self.zmp_commanded[tick], self.zmp_measured[tick])):
             usable = polygon is not None and math.isfinite(zmp.sum())
             self.margins[tick, column] = polygon.margin(zmp) if usable else np.nan  # type: ignore[union-attr]
@@ -168,6 +168,8 @@ class _Recorder:
                 self.biped.sole_length,
                 self.biped.sole_width,
             )
+            vertices = self._polygon.vertices
+            self._extent = np.concatenate([vertices.min(axis=0), vertices.max(axis=0)])
         return self._polygon
 
     def dataframe(self, plan: WalkPlan) -> pd.DataFrame:

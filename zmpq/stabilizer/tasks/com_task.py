@@ -51,26 +51,21 @@ class CoMTask(Task):
         self.dcm_gain = dcm_gain
         self.height_stiffness = height_stiffness
         self.height_damping = height_damping
-        self._target = np.zeros(3)
 
     def desired_acceleration(self, state: ModelState, plan: WalkPlan, tick: int) -> NDArray:
-        """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2."""
+        """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2.
+
+        Expanding the DCM law gives a PD on the CoM with gains
+        :math:`k \\omega` (1/s^2) and :math:`\\omega + k` (1/s) horizontally.
+        """
         c_ref = plan.com_position[tick]
-        v_ref = plan.com_velocity[tick]
-        a_ref = plan.com_acceleration[tick]
-        c, v = state.com_in_world, state.com_velocity
         omega = math.sqrt(GRAVITY / c_ref[2])  # [1/s]
-        dcm_error = (c[:2] - c_ref[:2]) + (v[:2] - v_ref[:2]) / omega  # [m]
-        target = self._target
-        target[:2] = (
-            a_ref[:2] + omega**2 * (c[:2] - c_ref[:2]) - omega * (omega + self.dcm_gain) * dcm_error
-        )
-        target[2] = (
-            a_ref[2]
-            + self.height_stiffness * (c_ref[2] - c[2])
-            + self.height_damping * (v_ref[2] - v[2])
-        )
-        return target
+        k = self.dcm_gain
+        stiffness = np.array([k * omega, k * omega, self.height_stiffness])  # [1/s^2]
+        damping = np.array([omega + k, omega + k, self.height_damping])  # [1/s]
+        position_error = state.com_in_world - c_ref  # [m]
+        velocity_error = state.com_velocity - plan.com_velocity[tick]  # [m/s]
+        return plan.com_acceleration[tick] - stiffness * position_error - damping * velocity_error
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(J_com, c_ddot* - J_com_dot v)``, see the class docstring."""
