@@ -1,16 +1,20 @@
 """Benchmark: stabilizer tick time per QP backend and the simulation's real-time factor.
 
 A tick is the controller's work in one control period: model update
-(``computeAllTerms`` and frame quantities), QP build and QP solve. Each
-backend drives the same Talos walk in the analytic plant at 1 kHz; the table
-gives the median and 99th percentile tick time, the median backend time and
-the real-time factor (simulated time / wall time of the whole closed loop,
-plant and logging included). Targets apply to the default backend.
+(``computeAllTerms`` and frame quantities), QP build and QP solve. A Talos
+walk is simulated once at 1 kHz with the default backend (its real-time
+factor is simulated time over the closed loop's time, plant and logging
+included); then every backend replays the controller on the logged states.
+Times are given both as wall time (``perf_counter``) and as the thread's CPU
+time (``thread_time``): on a shared machine the CPU time shows the cost of
+the code, the wall time adds the waits for a core. Targets apply to the
+default backend.
 """
 
 from __future__ import annotations
 
-import platform
+import os
+import time
 
 import numpy as np
 import qpsolvers
@@ -19,6 +23,8 @@ from zmpq.biped import Biped
 from zmpq.pattern import plan_walk
 from zmpq.simulation import simulate
 from zmpq.stabilizer.settings import StabilizerSettings
+from zmpq.stabilizer.stabilizer import Stabilizer
+from zmpq.walk_plan import WalkPlan
 
 STEPS = 4
 TARGET_MEDIAN_US = 150.0
@@ -26,39 +32,60 @@ TARGET_P99_US = 500.0
 TARGET_RTF = 3.0
 
 
+def replay(biped: Biped, plan: WalkPlan, log, solver: str) -> tuple[np.ndarray, np.ndarray]:
+    """Wall and CPU time (us) of ``Stabilizer.step`` on every logged state."""
+    stabilizer = Stabilizer(biped, StabilizerSettings(solver=solver))
+    qs = log[[f"q_{i}" for i in range(biped.nq)]].to_numpy()
+    vs = log[[f"v_{i}" for i in range(biped.nv)]].to_numpy()
+    stances = [tuple(s.split("+")) if s != "none" else () for s in log["stance"]]
+    wall, cpu = np.zeros(len(log)), np.zeros(len(log))
+    for tick in range(len(log)):
+        start_wall, start_cpu = time.perf_counter_ns(), time.thread_time_ns()
+        stabilizer.step(qs[tick], vs[tick], plan, tick, stances[tick])
+        cpu[tick] = (time.thread_time_ns() - start_cpu) / 1e3
+        wall[tick] = (time.perf_counter_ns() - start_wall) / 1e3
+    return wall, cpu
+
+
+def verdict(value: float, limit: float, below: bool = True) -> str:
+    ok = value <= limit if below else value >= limit
+    return "pass" if ok else "FAIL"
+
+
 def main() -> None:
-    """Run the walk with every installed backend and print the table."""
+    """Simulate, replay with every backend and print the tables."""
     biped = Biped.load("talos")
     plan = plan_walk(biped, steps=STEPS, step_length=0.2, dt=0.001)
     default = StabilizerSettings().solver
-    print(f"Talos, {STEPS}-step walk, {len(plan)} ticks at 1 kHz; {platform.processor()}")
+    cpu_start = time.process_time()
+    result = simulate(biped, plan, progress=False)
+    cpu_seconds = time.process_time() - cpu_start
+    summary = result.summary
+    simulated = summary["duration_s"]
+    print(f"Talos {STEPS}-step walk, {len(plan)} ticks at 1 kHz, load {os.getloadavg()[0]:.1f}")
     header = (
-        f"{'backend':<10} {'tick med us':>11} {'tick p99 us':>11} {'QP med us':>9} "
-        f"{'RTF':>6} {'fell':>5}  targets (default backend)"
+        f"{'backend':<9} {'wall med':>8} {'wall p99':>8} {'CPU med':>8} {'CPU p99':>8}  "
+        f"(us per tick)  targets median <= {TARGET_MEDIAN_US:.0f}, p99 <= {TARGET_P99_US:.0f}"
     )
     print(header)
     print("-" * len(header))
-    for solver in sorted(qpsolvers.available_solvers, key=lambda s: s != default):
-        result = simulate(biped, plan, StabilizerSettings(solver=solver), progress=False)
-        summary = result.summary
-        median = 1e6 * summary["tick_time_median_s"]
-        p99 = 1e6 * summary["tick_time_p99_s"]
-        qp = 1e6 * float(np.median(result.log["qp_solve_time_s"]))
-        rtf = summary["real_time_factor"]
-        verdict = ""
+    for solver in sorted(qpsolvers.available_solvers, key=lambda name: name != default):
+        wall, cpu = replay(biped, plan, result.log, solver)
+        row = [np.median(wall), np.percentile(wall, 99), np.median(cpu), np.percentile(cpu, 99)]
+        text = f"{solver:<9} " + " ".join(f"{value:>8.0f}" for value in row)
         if solver == default:
-            checks = (
-                ("median", median <= TARGET_MEDIAN_US, f"<= {TARGET_MEDIAN_US:.0f} us"),
-                ("p99", p99 <= TARGET_P99_US, f"<= {TARGET_P99_US:.0f} us"),
-                ("RTF", rtf >= TARGET_RTF, f">= {TARGET_RTF:.0f}"),
+            text += (
+                f"  wall {verdict(row[0], TARGET_MEDIAN_US)}/{verdict(row[1], TARGET_P99_US)}"
+                f", CPU {verdict(row[2], TARGET_MEDIAN_US)}/{verdict(row[3], TARGET_P99_US)}"
             )
-            verdict = ", ".join(
-                f"{name} {limit} {'pass' if ok else 'FAIL'}" for name, ok, limit in checks
-            )
-        print(
-            f"{solver:<10} {median:>11.0f} {p99:>11.0f} {qp:>9.0f} {rtf:>6.2f} "
-            f"{summary['fell']!s:>5}  {verdict}"
-        )
+        print(text)
+    wall_rtf = summary["real_time_factor"]
+    cpu_rtf = simulated / cpu_seconds
+    print(
+        f"real-time factor ({default}, closed loop): wall {wall_rtf:.2f} "
+        f"{verdict(wall_rtf, TARGET_RTF, below=False)}, CPU {cpu_rtf:.2f} "
+        f"{verdict(cpu_rtf, TARGET_RTF, below=False)} (target >= {TARGET_RTF:.0f})"
+    )
 
 
 if __name__ == "__main__":
