@@ -123,7 +123,7 @@ class _Recorder:
         self.status = np.empty(ticks, dtype=object)
         self.stance = np.empty(ticks, dtype=object)
         self.times = np.zeros((ticks, 2))
-        self._polygon_key: tuple[Any, ...] = ()
+        self._polygon_key: tuple[str, ...] = ()
         self._polygon: SupportPolygon | None = None
         self._extent = np.full(4, np.nan)
 
@@ -156,13 +156,13 @@ class _Recorder:
             self.margins[tick, column] = polygon.margin(zmp) if usable else np.nan  # type: ignore[union-attr]
 
     def _support_polygon(self, plant: Plant, stance: tuple[str, ...]) -> SupportPolygon | None:
-        anchors = getattr(plant, "anchors", None)
-        placements = anchors if anchors is not None else self.biped.foot_placements(plant.q)
         if not stance:
+            self._polygon_key = ()
             return None
-        key = tuple((side, *np.round(placements[side].translation, 9)) for side in stance)
-        if key != self._polygon_key:
-            self._polygon_key = key
+        if stance != self._polygon_key:  # soles do not move while in contact
+            self._polygon_key = stance
+            anchors = getattr(plant, "anchors", None)
+            placements = anchors if anchors is not None else self.biped.foot_placements(plant.q)
             self._polygon = SupportPolygon.from_soles(
                 [placements[side] for side in stance],
                 self.biped.sole_length,

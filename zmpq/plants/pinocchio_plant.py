@@ -71,6 +71,8 @@ class PinocchioPlant(Plant):
         self.biped = biped
         self.model = pin.Model(biped.model)
         self._trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
+        trunk = self.model.frames[self._trunk_id]
+        self._trunk_in_joint = (trunk.parentJoint, trunk.placement.translation.copy())
         if payload is not None:
             _add_payload(self.model, self._trunk_id, payload)
         self.data = self.model.createData()
@@ -81,6 +83,10 @@ class PinocchioPlant(Plant):
         )
         self.touchdown_height = touchdown_height
         self.cop_tolerance = cop_tolerance
+        self._cop_limits = (
+            0.5 * biped.sole_length + cop_tolerance,
+            0.5 * biped.sole_width + cop_tolerance,
+        )
         self._q = biped.reference_configuration() if q is None else vector("q", q, biped.nq).copy()
         self._v = np.zeros(biped.nv) if v is None else vector("v", v, biped.nv).copy()
         self._time = 0.0
@@ -200,7 +206,9 @@ class PinocchioPlant(Plant):
         """CoP of the last step's contact wrenches on ``z = 0``, in m."""
         if not self._wrenches:
             return np.full(2, np.nan)
-        total = np.sum(list(self._wrenches.values()), axis=0)
+        total = np.zeros(6)
+        for wrench in self._wrenches.values():
+            total += wrench
         if total[2] <= 0.0:
             return np.full(2, np.nan)
         return np.array([-total[4] / total[2], total[3] / total[2]])
@@ -235,6 +243,8 @@ class PinocchioPlant(Plant):
         for side in self.contacts:
             self._models.append(self._constraints[side])
             self._datas.append(self._constraints[side].createData())
+        # indexing a StdVec copies its element: keep references to the datas
+        self._contact_datas = [(side, self._datas[i]) for i, side in enumerate(self.contacts)]
         pin.initConstraintDynamics(self.model, self.data, self._models)
 
     def _sole_height(self, side: str) -> float:
@@ -257,17 +267,14 @@ class PinocchioPlant(Plant):
     def _record_wrenches(self) -> None:
         self._wrenches = {}
         self._local = {}
-        for model, data in zip(self._models, self._datas, strict=True):
-            placement = data.oMc1
-            local = data.contact_force.vector.copy()
-            force = placement.rotation @ local[:3]  # [N] world axes
-            moment = placement.rotation @ local[3:] + _cross(placement.translation, force)
-            self._wrenches[model.name] = np.concatenate([force, moment])
-            self._local[model.name] = local
+        for side, data in self._contact_datas:
+            force_in_sole = data.contact_force
+            # SE3.act on a force: world axes, moment about the world origin
+            self._wrenches[side] = data.oMc1.act(force_in_sole).vector
+            self._local[side] = force_in_sole.vector
 
     def _detect_fall(self) -> Fall | None:
-        half_length = 0.5 * self.biped.sole_length + self.cop_tolerance
-        half_width = 0.5 * self.biped.sole_width + self.cop_tolerance
+        half_length, half_width = self._cop_limits
         for side, local in self._local.items():
             if local[2] <= 0.0:
                 return Fall(self._time, f"negative normal force on the {side} sole")
@@ -280,8 +287,8 @@ class PinocchioPlant(Plant):
 
     def _trunk_height(self) -> float:
         """Trunk height at the start of the last step (from its joint placements), in m."""
-        frame = self.model.frames[self._trunk_id]
-        return float(self.data.oMi[frame.parentJoint].act(frame.placement.translation)[2])
+        joint, offset = self._trunk_in_joint
+        return float(self.data.oMi[joint].act(offset)[2])
 
 
 def _cross(a: NDArray, b: NDArray) -> NDArray:
