@@ -7,15 +7,13 @@ rate for the ZMP, frame accelerations from a forward pass for the soles.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from zmpq.biped import Biped
 from zmpq.stabilizer.model_state import ModelState
-from zmpq.stabilizer.qp import build_qp, sole_corner_offsets, stance_sole_acceleration
+from zmpq.stabilizer.qp import build_qp, stance_sole_acceleration
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.solve import StabilizerSolution, solve_qp
 from zmpq.stabilizer.stabilizer import default_tasks
@@ -49,7 +47,7 @@ def standing_plan(biped: Biped, q: np.ndarray, offset: np.ndarray) -> WalkPlan:
 def solved(biped: Biped, seed: int, stance: tuple[str, ...], solver: str = "daqp"):
     rng = np.random.default_rng(seed)
     q, v = random_state(biped, rng)
-    state = ModelState(biped)
+    state = ModelState(biped, SETTINGS.cop_inset)
     state.update(q, v, stance)
     plan = standing_plan(biped, q, rng.uniform(-0.02, 0.02, 3))
     problem = build_qp(state, default_tasks(biped, SETTINGS), plan, 0, SETTINGS)
@@ -136,12 +134,6 @@ def test_backends_agree_with_daqp(talos: Biped, solver: str) -> None:
     scale = np.abs(reference.tau).max()
     tolerance = 1e-6 if solver == "quadprog" else 1e-3
     assert np.abs(other.tau - reference.tau).max() <= tolerance * scale
-
-
-def test_corner_offsets_are_inset() -> None:
-    corners = sole_corner_offsets(0.2, 0.1, 0.01)
-    np.testing.assert_allclose(np.abs(corners[:, :2]), [[0.09, 0.04]] * 4)
-    assert math.isclose(corners[:, 2].max(), 0.0)
 
 
 def test_solution_is_frozen(talos: Biped) -> None:

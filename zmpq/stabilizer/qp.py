@@ -109,7 +109,7 @@ def build_qp(
     """
     nv = state.nv
     template = _template(nv, len(state.stance), state.biped.friction, settings.min_normal_force)
-    contact = contact_terms(state, settings.cop_inset)
+    contact = contact_terms(state)
     torque = _torque_map(state, contact[0])
     return StabilizerProblem(
         cost=_cost(state, tasks, plan, tick, template.hessian.copy()),
@@ -148,49 +148,18 @@ def _template(nv: int, sides: int, mu: float, min_normal_force: float) -> _Templ
     return _Template(hessian, inequalities, lower, upper)
 
 
-@lru_cache(maxsize=16)
-def sole_corner_offsets(length: float, width: float, inset: float) -> NDArray:
-    """Corners ``(4, 3)`` of a sole shrunk by ``inset``, in the sole frame, in m (read-only)."""
-    half_l, half_w = 0.5 * length - inset, 0.5 * width - inset
-    corners = np.array(
-        [
-            [half_l, half_w, 0.0],
-            [-half_l, half_w, 0.0],
-            [-half_l, -half_w, 0.0],
-            [half_l, -half_w, 0.0],
-        ]
-    )
-    corners.flags.writeable = False
-    return corners
+def contact_terms(state: ModelState) -> tuple[NDArray, NDArray]:
+    r"""Contact Jacobian transpose :math:`J_c^\top` ``(nv, 12 s)`` and corners ``(4 s, 3)``.
 
-
-def contact_terms(state: ModelState, inset: float) -> tuple[NDArray, NDArray]:
-    r"""Contact Jacobian transpose :math:`J_c^\top` and corners in the world."""
-    nv, sides = state.nv, len(state.stance)
-    if not sides:
-        return np.zeros((nv, 0)), np.zeros((0, 3))
-    biped = state.biped
-    offsets_in_sole = sole_corner_offsets(biped.sole_length, biped.sole_width, inset)
-    rotations = np.array([state.sole_rotations[side] for side in state.stance])
-    origins = np.array([state.sole_positions[side] for side in state.stance])
-    jacobians = np.array([state.sole_jacobians[side] for side in state.stance])
-    offsets = offsets_in_sole @ rotations.transpose(0, 2, 1)  # (s, 4, 3) [m] world axes
-    # J_k^T f_k = J_lin^T f_k + J_ang^T (r_k x f_k) = (J_lin^T + J_ang^T [r_k]x) f_k
-    moment_arms = np.swapaxes(jacobians[:, 3:], 1, 2) @ _cross_matrices(offsets)
-    per_corner = moment_arms.reshape(sides, nv, CORNERS_PER_SOLE, 3)
-    per_corner += np.swapaxes(jacobians[:, :3], 1, 2)[:, :, np.newaxis, :]
-    jacobian_t = per_corner.transpose(1, 0, 2, 3).reshape(nv, -1)
-    return jacobian_t, (offsets + origins[:, np.newaxis, :]).reshape(-1, 3)
-
-
-def _cross_matrices(offsets: NDArray) -> NDArray:
-    """``[r_1]x ... [r_k]x`` side by side for each sole, shape ``(s, 3, 3k)``."""
-    x, y, z = offsets[..., 0], offsets[..., 1], offsets[..., 2]
-    cross = np.zeros((offsets.shape[0], 3, offsets.shape[1], 3))
-    cross[:, 0, :, 1], cross[:, 0, :, 2] = -z, y
-    cross[:, 1, :, 0], cross[:, 1, :, 2] = z, -x
-    cross[:, 2, :, 0], cross[:, 2, :, 1] = -y, x
-    return cross.reshape(offsets.shape[0], 3, -1)
+    Column block :math:`k` of :math:`J_c^\top` is the transposed linear
+    Jacobian of corner :math:`k` (world axes), so :math:`J_c^\top f` is the
+    generalized force of the corner forces.
+    """
+    if not state.stance:
+        return np.zeros((state.nv, 0)), np.zeros((0, 3))
+    jacobian = np.vstack([state.corner_jacobians[side] for side in state.stance])
+    corners = np.vstack([state.corner_positions[side] for side in state.stance])
+    return jacobian.T, corners
 
 
 def _cost(

@@ -51,7 +51,7 @@ class Stabilizer:
         self.biped = biped
         self.settings = settings if settings is not None else StabilizerSettings()
         check_solver(self.settings.solver)
-        self.state = ModelState(biped)
+        self.state = ModelState(biped, self.settings.cop_inset)
         self.tasks = default_tasks(biped, self.settings)
         self.failures = 0
         self.last_problem: StabilizerProblem | None = None
