@@ -7,6 +7,8 @@ import pytest
 
 from zmpq.biped import Biped
 from zmpq.exceptions import UnknownChoiceError
+from zmpq.plants.disturbances import Push
+from zmpq.simulation import simulate
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.stabilizer import FALLBACK_STATUS, Stabilizer
 from zmpq.walk_plan import WalkPlan
@@ -47,3 +49,17 @@ def test_commanded_zmp_is_the_cop_of_the_corner_forces(talos: Biped) -> None:
 def test_unknown_backend_is_refused_up_front(talos: Biped) -> None:
     with pytest.raises(UnknownChoiceError, match="unknown QP solver 'nope'"):
         Stabilizer(talos, StabilizerSettings(solver="nope"))
+
+
+def test_osqp_warm_started_keeps_talos_standing_through_a_push(talos: Biped) -> None:
+    plan = WalkPlan.standing(
+        talos.com(talos.reference_configuration()),
+        *(p.translation for p in talos.foot_placements(talos.reference_configuration()).values()),
+        duration=0.4,
+        dt=0.001,
+    )
+    push = Push(100.0, "x", start=0.05, duration=0.1)
+    result = simulate(talos, plan, StabilizerSettings(solver="osqp"), pushes=[push], progress=False)
+    assert not result.summary["fell"]
+    assert result.summary["qp_failures"] == 0
+    assert result.log["qp_found"].all()
