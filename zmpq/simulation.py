@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import os
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -57,7 +59,8 @@ def simulate(
 
     Each tick: the plant is told the planned contacts, the stabilizer reads the
     measured state and the soles in contact and returns torques, the plant
-    advances by ``plan.dt``.
+    advances by ``plan.dt``. Python's cyclic garbage collector is paused
+    during the loop (it caused most tick-time outliers).
 
     Log columns: ``time_s``, ``q_0..q_18``, ``v_0..v_17``, ``com_{x,y,z}_m``
     (controller's model), ``zmp_{planned,commanded,measured}_{x,y}_m``,
@@ -89,20 +92,39 @@ def simulate(
     recorder = _Recorder(biped, len(plan))
     show = sys.stderr.isatty() if progress is None else progress
     start = time.perf_counter()
-    for tick in tqdm(range(len(plan)), disable=not show, desc="walk", unit="tick"):
-        plant.set_planned_contacts(plan.support_sides(tick))
-        stance = plant.contacts
-        before = time.perf_counter()
-        solution = stabilizer.step(plant.q, plant.v, plan, tick, stance)
-        tick_time = time.perf_counter() - before
-        recorder.before_step(tick, plan, plant, stabilizer, solution, tick_time)
-        plant.step(solution.tau, plan.dt)
-        recorder.after_step(tick, plant, stance)
-        if plant.fall() is not None:
-            break
+    with _collector_paused():
+        for tick in tqdm(range(len(plan)), disable=not show, desc="walk", unit="tick"):
+            plant.set_planned_contacts(plan.support_sides(tick))
+            stance = plant.contacts
+            before = time.perf_counter()
+            solution = stabilizer.step(plant.q, plant.v, plan, tick, stance)
+            tick_time = time.perf_counter() - before
+            recorder.before_step(tick, plan, plant, stabilizer, solution, tick_time)
+            plant.step(solution.tau, plan.dt)
+            recorder.after_step(tick, plant, stance)
+            if plant.fall() is not None:
+                break
     wall = time.perf_counter() - start
     log = recorder.dataframe(plan)
     return SimulationResult(log, _summary(biped, stabilizer, plant, log, wall))
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector (its pauses were most tick p99 spikes).
+
+    The loop's objects are freed by reference counting; cycles, if any, are
+    collected when the loop ends.
+    """
+    was_enabled = gc.isenabled()
+    gc.collect()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+        gc.collect()
 
 
 class _Recorder:
