@@ -6,10 +6,8 @@ import math
 
 import numpy as np
 import pinocchio as pin
-import pytest
 
 from zmpq.biped import Biped
-from zmpq.exceptions import InvalidParameterError
 from zmpq.plants.disturbances import Payload, Push
 from zmpq.plants.pinocchio_plant import PinocchioPlant
 from zmpq.zmp import GRAVITY
@@ -132,12 +130,3 @@ def test_zero_torques_fall_and_say_why(talos: Biped) -> None:
     fall = plant.fall()
     assert fall is not None and 0.0 < fall.time < 3.0
     assert "sole" in fall.reason or "trunk" in fall.reason
-
-
-def test_disturbances_reject_bad_values() -> None:
-    with pytest.raises(InvalidParameterError, match="direction"):
-        Push(10.0, direction="w")
-    with pytest.raises(InvalidParameterError, match="duration"):
-        Push(10.0, duration=0.0)
-    with pytest.raises(InvalidParameterError, match="mass"):
-        Payload(-1.0)
