@@ -7,12 +7,14 @@ factor is simulated time over the closed loop's time, plant and logging
 included); then every backend replays the controller on the logged states.
 Times are given both as wall time (``perf_counter``) and as the thread's CPU
 time (``thread_time``): on a shared machine the CPU time shows the cost of
-the code, the wall time adds the waits for a core. Targets apply to the
-default backend.
+the code, the wall time adds the waits for a core. The cyclic garbage
+collector is paused during the replay, as in ``simulate``. Targets apply to
+the default backend.
 """
 
 from __future__ import annotations
 
+import gc
 import os
 import time
 
@@ -32,19 +34,25 @@ TARGET_P99_US = 500.0
 TARGET_RTF = 3.0
 
 
-def replay(biped: Biped, plan: WalkPlan, log, solver: str) -> tuple[np.ndarray, np.ndarray]:
-    """Wall and CPU time (us) of ``Stabilizer.step`` on every logged state."""
+def replay(
+    biped: Biped, plan: WalkPlan, log, solver: str
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Wall and CPU time of ``Stabilizer.step`` and backend time, in us, per logged state."""
     stabilizer = Stabilizer(biped, StabilizerSettings(solver=solver))
     qs = log[[f"q_{i}" for i in range(biped.nq)]].to_numpy()
     vs = log[[f"v_{i}" for i in range(biped.nv)]].to_numpy()
     stances = [tuple(s.split("+")) if s != "none" else () for s in log["stance"]]
-    wall, cpu = np.zeros(len(log)), np.zeros(len(log))
+    wall, cpu, backend = np.zeros(len(log)), np.zeros(len(log)), np.zeros(len(log))
+    gc.collect()
+    gc.disable()  # as in simulate()
     for tick in range(len(log)):
         start_wall, start_cpu = time.perf_counter_ns(), time.thread_time_ns()
-        stabilizer.step(qs[tick], vs[tick], plan, tick, stances[tick])
+        solution = stabilizer.step(qs[tick], vs[tick], plan, tick, stances[tick])
         cpu[tick] = (time.thread_time_ns() - start_cpu) / 1e3
         wall[tick] = (time.perf_counter_ns() - start_wall) / 1e3
-    return wall, cpu
+        backend[tick] = solution.solve_time * 1e6
+    gc.enable()
+    return wall, cpu, backend
 
 
 def verdict(value: float, limit: float, below: bool = True) -> str:
@@ -64,15 +72,23 @@ def main() -> None:
     simulated = summary["duration_s"]
     print(f"Talos {STEPS}-step walk, {len(plan)} ticks at 1 kHz, load {os.getloadavg()[0]:.1f}")
     header = (
-        f"{'backend':<9} {'wall med':>8} {'wall p99':>8} {'CPU med':>8} {'CPU p99':>8}  "
+        f"{'backend':<9} {'wall med':>8} {'wall p99':>8} {'CPU med':>8} {'CPU p99':>8} "
+        f"{'QP med':>7}  "
         f"(us per tick)  targets median <= {TARGET_MEDIAN_US:.0f}, p99 <= {TARGET_P99_US:.0f}"
     )
     print(header)
     print("-" * len(header))
     for solver in sorted(qpsolvers.available_solvers, key=lambda name: name != default):
-        wall, cpu = replay(biped, plan, result.log, solver)
-        row = [np.median(wall), np.percentile(wall, 99), np.median(cpu), np.percentile(cpu, 99)]
-        text = f"{solver:<9} " + " ".join(f"{value:>8.0f}" for value in row)
+        wall, cpu, backend = replay(biped, plan, result.log, solver)
+        row = [
+            np.median(wall),
+            np.percentile(wall, 99),
+            np.median(cpu),
+            np.percentile(cpu, 99),
+            np.median(backend),
+        ]
+        text = f"{solver:<9} " + " ".join(f"{value:>8.0f}" for value in row[:4])
+        text += f" {row[4]:>7.0f}"
         if solver == default:
             text += (
                 f"  wall {verdict(row[0], TARGET_MEDIAN_US)}/{verdict(row[1], TARGET_P99_US)}"
