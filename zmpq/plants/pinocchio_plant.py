@@ -69,12 +69,9 @@ class PinocchioPlant(Plant):
         cop_tolerance: float = 1e-4,
     ) -> None:
         self.biped = biped
-        self.model = pin.Model(biped.model)
-        self._trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
+        self.model, self._trunk_id = _plant_model(biped, payload)
         trunk = self.model.frames[self._trunk_id]
         self._trunk_in_joint = (trunk.parentJoint, trunk.placement.translation.copy())
-        if payload is not None:
-            _add_payload(self.model, self._trunk_id, payload)
         self.data = self.model.createData()
         self.pushes = tuple(pushes)
         self.gains = (
@@ -92,21 +89,17 @@ class PinocchioPlant(Plant):
         self._time = 0.0
         self._tau = np.zeros(biped.nv)
         self._fall: Fall | None = None
-        self._constraints: dict[str, pin.RigidConstraintModel] = {}
-        self._models = pin.StdVec_RigidConstraintModel()
-        self._datas = pin.StdVec_RigidConstraintData()
         self._prox = pin.ProximalSettings(1e-12, 1e-12, 0.0, 1)
         self._wrenches: dict[str, NDArray] = {}
         self._local: dict[str, NDArray] = {}
-        pin.framesForwardKinematics(self.model, self.data, self._q)
         self._min_trunk_height = (
-            0.5 * self.data.oMf[self._trunk_id].translation[2]
-            if min_trunk_height is None
-            else min_trunk_height
+            0.5 * self._trunk_height_at(self._q) if min_trunk_height is None else min_trunk_height
         )
-        for side in SIDES:
-            if self._sole_height(side) <= touchdown_height:
-                self._constraints[side] = self._anchor(side)
+        self._constraints: dict[str, pin.RigidConstraintModel] = {
+            side: self._anchor(side)
+            for side in SIDES
+            if self._sole_height(side) <= touchdown_height
+        }
         self._rebuild()
 
     @property
@@ -285,6 +278,10 @@ class PinocchioPlant(Plant):
             return Fall(self._time, "trunk below its minimum height")
         return None
 
+    def _trunk_height_at(self, q: NDArray) -> float:
+        pin.framesForwardKinematics(self.model, self.data, q)
+        return float(self.data.oMf[self._trunk_id].translation[2])
+
     def _trunk_height(self) -> float:
         """Trunk height at the start of the last step (from its joint placements), in m."""
         joint, offset = self._trunk_in_joint
@@ -296,6 +293,15 @@ def _cross(a: NDArray, b: NDArray) -> NDArray:
     return np.array(
         [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
     )
+
+
+def _plant_model(biped: Biped, payload: Payload | None) -> tuple[pin.Model, int]:
+    """A copy of the robot model (with the payload, if any) and its trunk frame id."""
+    model = pin.Model(biped.model)
+    trunk_id = int(model.getFrameId(biped.description.trunk_frame))
+    if payload is not None:
+        _add_payload(model, trunk_id, payload)
+    return model, trunk_id
 
 
 def _add_payload(model: pin.Model, frame_id: int, payload: Payload) -> None:
