@@ -10,7 +10,7 @@ import pytest
 from zmpq.biped import Biped
 from zmpq.description import known_robots
 from zmpq.exceptions import InvalidParameterError, RobotDescriptionError
-from zmpq.mjcf import (
+from zmpq.plants.mjcf import (
     MjcfSettings,
     build_mjcf,
     q_from_qpos,

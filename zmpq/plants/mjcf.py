@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from zmpq.biped import Biped
 from zmpq.description import SIDES
 from zmpq.exceptions import RobotDescriptionError
+from zmpq.plants.disturbances import Payload
 from zmpq.validation import in_range, positive
 
 HINGE_AXES = {"JointModelRX": "1 0 0", "JointModelRY": "0 1 0", "JointModelRZ": "0 0 1"}
@@ -127,12 +128,15 @@ def _sole_elements(
         )
 
 
-def build_mjcf(biped: Biped, settings: MjcfSettings | None = None) -> str:
+def build_mjcf(
+    biped: Biped, settings: MjcfSettings | None = None, payload: Payload | None = None
+) -> str:
     """MJCF text of a biped standing on a floor.
 
     Args:
         biped: The robot.
         settings: Model options; defaults to :class:`MjcfSettings`.
+        payload: A mass welded to the trunk (a solid sphere), or ``None``.
 
     Returns:
         The MJCF XML as a string.
@@ -180,7 +184,18 @@ def build_mjcf(biped: Biped, settings: MjcfSettings | None = None) -> str:
             continue
         _hinge(body, actuators, biped, joint_id, settings)
     _sole_elements(bodies, biped, settings)
+    if payload is not None:
+        _payload_body(bodies, biped, payload)
     return ElementTree.tostring(root, encoding="unicode")
+
+
+def _payload_body(bodies: dict[int, ElementTree.Element], biped: Biped, payload: Payload) -> None:
+    frame = biped.model.frames[biped.model.getFrameId(biped.description.trunk_frame)]
+    centre = frame.placement.act(np.asarray(payload.offset_in_trunk, dtype=float))
+    body = ElementTree.SubElement(
+        bodies[frame.parentJoint], "body", name="payload", pos=_numbers(centre)
+    )
+    _inertial(body, pin.Inertia.FromSphere(payload.mass, payload.radius))
 
 
 def _hinge(
