@@ -37,10 +37,14 @@ class Push:
         finite("start", self.start)
         positive("duration", self.duration)
         if isinstance(self.direction, str) and self.direction not in AXES:
-            raise InvalidParameterError("direction", self.direction, f"one of {sorted(AXES)}")
+            raise InvalidParameterError(
+                "direction", self.direction, f"one of {sorted(AXES)}"
+            )
         norm = float(np.linalg.norm(vector("direction", self.unit_direction_raw, 3)))
         if norm == 0.0:
-            raise InvalidParameterError("direction", self.direction, "a non-zero vector")
+            raise InvalidParameterError(
+                "direction", self.direction, "a non-zero vector"
+            )
         vector("point_in_trunk", self.point_in_trunk, 3)
 
     @property

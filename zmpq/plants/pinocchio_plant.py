@@ -80,7 +80,11 @@ class PinocchioPlant(Plant):
         )
         self.touchdown_height = touchdown_height
         self.cop_tolerance = cop_tolerance
-        self._q = biped.reference_configuration() if q is None else vector("q", q, biped.nq).copy()
+        self._q = (
+            biped.reference_configuration()
+            if q is None
+            else vector("q", q, biped.nq).copy()
+        )
         self._v = np.zeros(biped.nv) if v is None else vector("v", v, biped.nv).copy()
         self._time = 0.0
         self._tau = np.zeros(biped.nv)
@@ -141,7 +145,8 @@ class PinocchioPlant(Plant):
         landing = [
             side
             for side in sides
-            if side not in self._constraints and self._sole_height(side) <= self.touchdown_height
+            if side not in self._constraints
+            and self._sole_height(side) <= self.touchdown_height
         ]
         for side in landing:
             self._constraints[side] = self._anchor(side)
@@ -206,7 +211,9 @@ class PinocchioPlant(Plant):
         placement = self.data.oMf[self.biped.sole_frame_ids[side]]
         rotation = placement.rotation
         yaw = np.arctan2(rotation[1, 0], rotation[0, 0])
-        flat = pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), placement.translation * [1, 1, 0])
+        flat = pin.SE3(
+            pin.utils.rpyToMatrix(0.0, 0.0, yaw), placement.translation * [1, 1, 0]
+        )
         constraint = pin.RigidConstraintModel(
             pin.ContactType.CONTACT_6D,
             self.model,
@@ -244,7 +251,9 @@ class PinocchioPlant(Plant):
         for push in active:
             force = push.force_in_world
             lever = rotation @ np.asarray(push.point_in_trunk, dtype=float)  # [m]
-            self._tau += jacobian[:3].T @ force + jacobian[3:].T @ np.cross(lever, force)
+            self._tau += jacobian[:3].T @ force + jacobian[3:].T @ np.cross(
+                lever, force
+            )
 
     def _record_wrenches(self) -> None:
         self._wrenches = {}
@@ -277,4 +286,6 @@ def _add_payload(model: pin.Model, frame_id: int, payload: Payload) -> None:
     frame = model.frames[frame_id]
     offset = frame.placement.act(np.asarray(payload.offset_in_trunk, dtype=float))
     sphere = pin.Inertia.FromSphere(payload.mass, payload.radius)
-    model.inertias[frame.parentJoint] += pin.Inertia(payload.mass, offset, sphere.inertia)
+    model.inertias[frame.parentJoint] += pin.Inertia(
+        payload.mass, offset, sphere.inertia
+    )

@@ -86,8 +86,14 @@ class ModelState:
             self.sole_drifts[side] = pin.getFrameClassicalAcceleration(
                 model, data, frame_id, LWA
             ).vector
-            self.sole_velocities[side] = pin.getFrameVelocity(model, data, frame_id, LWA).vector
+            self.sole_velocities[side] = pin.getFrameVelocity(
+                model, data, frame_id, LWA
+            ).vector
         self.trunk_rotation = data.oMf[self._trunk_id].rotation
         self.trunk_jacobian = pin.getFrameJacobian(model, data, self._trunk_id, LWA)[3:]
-        self.trunk_drift = pin.getFrameAcceleration(model, data, self._trunk_id, LWA).angular
-        self.trunk_velocity = pin.getFrameVelocity(model, data, self._trunk_id, LWA).angular
+        self.trunk_drift = pin.getFrameAcceleration(
+            model, data, self._trunk_id, LWA
+        ).angular
+        self.trunk_velocity = pin.getFrameVelocity(
+            model, data, self._trunk_id, LWA
+        ).angular

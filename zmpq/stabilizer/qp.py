@@ -146,7 +146,9 @@ def contact_terms(state: ModelState, inset: float) -> tuple[NDArray, NDArray]:
         placement = state.sole_placements[side]
         offsets = offsets_in_sole @ placement.rotation.T  # [m] world axes
         jacobian = state.sole_jacobians[side]
-        moment_arm = (jacobian[3:].T @ _cross_matrices(offsets)).reshape(nv, CORNERS_PER_SOLE, 3)
+        moment_arm = (jacobian[3:].T @ _cross_matrices(offsets)).reshape(
+            nv, CORNERS_PER_SOLE, 3
+        )
         jacobian_t[:, i] = moment_arm + jacobian[:3].T[:, np.newaxis, :]
         corners[i] = offsets + placement.translation
     return jacobian_t.reshape(nv, -1), corners.reshape(-1, 3)
@@ -190,11 +192,15 @@ def _equalities(
     for i, side in enumerate(state.stance):
         rows = slice(6 + 6 * i, 12 + 6 * i)
         matrix[rows, :nv] = state.sole_jacobians[side]
-        vector[rows] = stance_sole_acceleration(state, side, settings) - state.sole_drifts[side]
+        vector[rows] = (
+            stance_sole_acceleration(state, side, settings) - state.sole_drifts[side]
+        )
     return matrix, vector
 
 
-def stance_sole_acceleration(state: ModelState, side: str, settings: StabilizerSettings) -> NDArray:
+def stance_sole_acceleration(
+    state: ModelState, side: str, settings: StabilizerSettings
+) -> NDArray:
     r"""Stabilising acceleration :math:`a_s^* = -K_d \nu_s - K_p e_s` of a stance sole.
 
     The error :math:`e_s` holds the sole height above the ground ``z = 0`` (m)
@@ -208,13 +214,16 @@ def stance_sole_acceleration(state: ModelState, side: str, settings: StabilizerS
     error[2] = placement.translation[2]
     error[3:] = -rotation_error_in_world(flat, rotation)
     return (
-        -settings.contact_damping * state.sole_velocities[side] - settings.contact_stiffness * error
+        -settings.contact_damping * state.sole_velocities[side]
+        - settings.contact_stiffness * error
     )
 
 
 def _torque_map(state: ModelState, jacobian_t: NDArray) -> tuple[NDArray, NDArray]:
     r"""Actuated rows :math:`\tau = [M_a, -(J_c^\top)_a] x + h_a` of the dynamics."""
-    return np.hstack([state.mass_matrix[6:], -jacobian_t[6:]]), state.nonlinear_effects[6:].copy()
+    return np.hstack([state.mass_matrix[6:], -jacobian_t[6:]]), state.nonlinear_effects[
+        6:
+    ].copy()
 
 
 def _inequalities(
@@ -249,7 +258,9 @@ def _pyramid(mu: float) -> NDArray:
     )
 
 
-def _bounds(state: ModelState, n: int, settings: StabilizerSettings) -> tuple[NDArray, NDArray]:
+def _bounds(
+    state: ModelState, n: int, settings: StabilizerSettings
+) -> tuple[NDArray, NDArray]:
     lower, upper = np.full(n, -UNBOUNDED), np.full(n, UNBOUNDED)
     lower[state.nv + 2 :: 3] = settings.min_normal_force
     q_idx, v_idx = state.biped.joint_q_indices, state.biped.joint_v_indices

@@ -64,7 +64,9 @@ def solve_qp(
         return _failure(problem, elapsed, f"{solver} found no solution")
     x = np.asarray(result.x)
     tau = problem.torque_matrix @ x + problem.torque_offset
-    return StabilizerSolution(True, x, tau, x[problem.nv :].reshape(-1, 3), elapsed, "solved")
+    return StabilizerSolution(
+        True, x, tau, x[problem.nv :].reshape(-1, 3), elapsed, "solved"
+    )
 
 
 def check_solver(solver: str) -> str:
@@ -78,7 +80,9 @@ def check_solver(solver: str) -> str:
     return solver
 
 
-def _failure(problem: StabilizerProblem, elapsed: float, status: str) -> StabilizerSolution:
+def _failure(
+    problem: StabilizerProblem, elapsed: float, status: str
+) -> StabilizerSolution:
     corners = len(problem.corners_in_world)
     return StabilizerSolution(
         False, np.zeros(0), np.full(12, np.nan), np.zeros((corners, 3)), elapsed, status

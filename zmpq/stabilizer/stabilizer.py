@@ -47,7 +47,9 @@ class Stabilizer:
         last_problem: The QP of the last tick (for inspection).
     """
 
-    def __init__(self, biped: Biped, settings: StabilizerSettings | None = None) -> None:
+    def __init__(
+        self, biped: Biped, settings: StabilizerSettings | None = None
+    ) -> None:
         self.biped = biped
         self.settings = settings if settings is not None else StabilizerSettings()
         check_solver(self.settings.solver)
@@ -105,7 +107,9 @@ def default_tasks(biped: Biped, settings: StabilizerSettings) -> list[Task]:
             settings.com_height_stiffness,
             settings.com_height_damping,
         ),
-        SwingFootTask(settings.swing_weight, settings.swing_stiffness, settings.swing_damping),
+        SwingFootTask(
+            settings.swing_weight, settings.swing_stiffness, settings.swing_damping
+        ),
         TrunkOrientationTask(
             settings.trunk_weight, settings.trunk_stiffness, settings.trunk_damping
         ),

@@ -53,7 +53,9 @@ class CoMTask(Task):
         self.height_damping = height_damping
         self._target = np.zeros(3)
 
-    def desired_acceleration(self, state: ModelState, plan: WalkPlan, tick: int) -> NDArray:
+    def desired_acceleration(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> NDArray:
         """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2."""
         c_ref = plan.com_position[tick]
         v_ref = plan.com_velocity[tick]
@@ -63,7 +65,9 @@ class CoMTask(Task):
         dcm_error = (c[:2] - c_ref[:2]) + (v[:2] - v_ref[:2]) / omega  # [m]
         target = self._target
         target[:2] = (
-            a_ref[:2] + omega**2 * (c[:2] - c_ref[:2]) - omega * (omega + self.dcm_gain) * dcm_error
+            a_ref[:2]
+            + omega**2 * (c[:2] - c_ref[:2])
+            - omega * (omega + self.dcm_gain) * dcm_error
         )
         target[2] = (
             a_ref[2]
@@ -72,7 +76,9 @@ class CoMTask(Task):
         )
         return target
 
-    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
         """``(J_com, c_ddot* - J_com_dot v)``, see the class docstring."""
         target = self.desired_acceleration(state, plan, tick)
         return state.com_jacobian, target - state.com_drift

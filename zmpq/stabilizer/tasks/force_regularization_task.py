@@ -36,7 +36,9 @@ class ForceRegularizationTask(Task):
         super().__init__(weight)
         self._cache: dict[int, tuple[NDArray, NDArray]] = {}
 
-    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
         """``(I, f°)`` over the ``12 * len(stance)`` force variables."""
         corners = 4 * len(state.stance)
         if corners not in self._cache:

@@ -29,7 +29,9 @@ class PostureTask(Task):
         damping: :math:`K_d`, in 1/s.
     """
 
-    def __init__(self, biped: Biped, weight: float, stiffness: float, damping: float) -> None:
+    def __init__(
+        self, biped: Biped, weight: float, stiffness: float, damping: float
+    ) -> None:
         super().__init__(weight)
         self.stiffness = stiffness
         self.damping = damping
@@ -39,7 +41,9 @@ class PostureTask(Task):
         self._selection = np.zeros((len(self._v_indices), biped.nv))
         self._selection[np.arange(len(self._v_indices)), self._v_indices] = 1.0
 
-    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
         """``(S, q_ddot*)`` for the twelve leg joints."""
         error = self._posture - state.q[self._q_indices]  # [rad]
         target = self.stiffness * error - self.damping * state.v[self._v_indices]

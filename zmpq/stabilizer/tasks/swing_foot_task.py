@@ -47,13 +47,19 @@ class SwingFootTask(Task):
             + self.stiffness * (foot.position[tick] - placement.translation)
             + self.damping * (foot.velocity[tick] - velocity[:3])
         )
-        rotation_error = rotation_error_in_world(yaw_rotation(foot.yaw[tick]), placement.rotation)
+        rotation_error = rotation_error_in_world(
+            yaw_rotation(foot.yaw[tick]), placement.rotation
+        )
         angular_velocity_error = -velocity[3:].copy()
         angular_velocity_error[2] += foot.yaw_rate[tick]
-        angular = self.stiffness * rotation_error + self.damping * angular_velocity_error
+        angular = (
+            self.stiffness * rotation_error + self.damping * angular_velocity_error
+        )
         return np.concatenate([linear, angular])
 
-    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
         """Stacked rows of the soles not in ``state.stance`` (none if both)."""
         swing = [side for side in ("left", "right") if side not in state.stance]
         if not swing:

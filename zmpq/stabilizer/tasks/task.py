@@ -32,7 +32,9 @@ class Task(ABC):
         self.weight = positive("weight", weight)
 
     @abstractmethod
-    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
         """Matrix :math:`A` and target :math:`b` of the cost at one tick.
 
         Args:

@@ -37,7 +37,9 @@ class TrunkOrientationTask(Task):
         self.stiffness = stiffness
         self.damping = damping
 
-    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
+    def residual(
+        self, state: ModelState, plan: WalkPlan, tick: int
+    ) -> tuple[NDArray, NDArray]:
         """``(J_omega, omega_dot* - J_omega_dot v)`` of the trunk frame."""
         yaw = _mean_angle(plan.left_foot.yaw[tick], plan.right_foot.yaw[tick])
         error = rotation_error_in_world(yaw_rotation(yaw), state.trunk_rotation)
