@@ -114,3 +114,12 @@ def test_standing_survives_pushes_at_80_percent_of_the_ankle_bound(
     # the push really moved the robot: the CoM left its rest by several cm
     com = result.log[["com_x_m", "com_y_m"]].to_numpy()
     assert np.abs((com - com[0]) @ unit).max() > 0.01
+
+
+def test_stance_is_planned_and_sensed() -> None:
+    from zmpq.simulation import stance_soles
+
+    both = ("left", "right")
+    assert stance_soles(("right",), both) == ("right",)  # left lifts off while still loaded
+    assert stance_soles(both, ("right",)) == ("right",)  # left has not touched down yet
+    assert stance_soles(("left",), ()) == ("left",)  # nothing sensed: trust the plan

@@ -143,3 +143,28 @@ def test_bad_inputs() -> None:
         SupportPolygon.from_soles([], 0.2, 0.1)
     with pytest.raises(InvalidInputError, match=r"shape \(n, 2\)"):
         convex_hull(np.zeros((3, 3)))
+
+
+def test_exit_distance_of_a_rectangle() -> None:
+    polygon = SupportPolygon.from_soles([sole(0, 0)], length=0.2, width=0.1)
+    assert polygon.exit_distance([0.0, 0.0], [1.0, 0.0]) == pytest.approx(0.1)
+    assert polygon.exit_distance([0.02, 0.01], [0.0, -3.0]) == pytest.approx(0.06)
+    assert polygon.exit_distance([0.0, 0.0], [1.0, 1.0]) == pytest.approx(0.05 * np.sqrt(2))
+    with pytest.raises(InvalidInputError, match="must lie inside"):
+        polygon.exit_distance([0.3, 0.0], [1.0, 0.0])
+    with pytest.raises(InvalidInputError, match="must be non-zero"):
+        polygon.exit_distance([0.0, 0.0], [0.0, 0.0])
+
+
+@settings(max_examples=100, deadline=None)
+@given(points_2d, st.floats(0, 2 * np.pi))
+def test_exit_distance_lands_on_the_boundary(
+    points: list[tuple[float, float]], angle: float
+) -> None:
+    polygon = hull_or_none(points)
+    if polygon is None:
+        return
+    centre = polygon.centroid
+    direction = np.array([np.cos(angle), np.sin(angle)])
+    exit_point = centre + polygon.exit_distance(centre, direction) * direction
+    assert polygon.margin(exit_point) == pytest.approx(0.0, abs=1e-9)

@@ -89,8 +89,9 @@ def simulate(
     show = sys.stderr.isatty() if progress is None else progress
     start = time.perf_counter()
     for tick in tqdm(range(len(plan)), disable=not show, desc="walk", unit="tick"):
-        plant.set_planned_contacts(plan.support_sides(tick))
-        stance = plant.contacts
+        planned = plan.support_sides(tick)
+        plant.set_planned_contacts(planned)
+        stance = stance_soles(planned, plant.contacts)
         before = time.perf_counter()
         solution = stabilizer.step(plant.q, plant.v, plan, tick, stance)
         tick_time = time.perf_counter() - before
@@ -194,6 +195,20 @@ class _Recorder:
         columns["qp_solve_time_s"] = self.times[:n, 0]
         columns["tick_time_s"] = self.times[:n, 1]
         return pd.DataFrame(columns)
+
+
+def stance_soles(planned: tuple[str, ...], sensed: tuple[str, ...]) -> tuple[str, ...]:
+    """Soles the controller treats as stance: planned and sensed in contact.
+
+    A sole the plan lifts off is a swing foot even while it still touches
+    the ground (it must be driven up, not held); a sole the plan puts down is
+    a stance foot only once its force sensor sees the ground (until then it
+    follows its swing trajectory down). If no planned sole is sensed, the
+    planned ones are used. The controller thus needs only the plan and
+    force sensing, as a real robot has.
+    """
+    both = tuple(side for side in planned if side in sensed)
+    return both if both else planned
 
 
 def _torque_names(biped: Biped) -> list[str]:

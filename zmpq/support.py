@@ -195,6 +195,32 @@ class SupportPolygon:
             return inside
         return -self._distance_outside(p)
 
+    def exit_distance(self, point: ArrayLike, direction: ArrayLike) -> float:
+        r"""Distance from an inside point to the boundary along a direction, in m.
+
+        .. math::
+
+            d = \min_{i : n_i^\top u < 0} \frac{n_i^\top p - b_i}{-n_i^\top u}
+
+        for the unit direction :math:`u` and the half-planes
+        :math:`n_i^\top p \ge b_i` of the polygon.
+
+        Raises:
+            InvalidInputError: The point is outside or the direction is zero.
+        """
+        p = vector("point", point, 2)
+        u = vector("direction", direction, 2)
+        norm = float(np.hypot(u[0], u[1]))
+        if norm == 0.0:
+            raise InvalidInputError("direction", direction, "must be non-zero")
+        if self.margin(p) < 0.0:
+            raise InvalidInputError("point", point, "must lie inside the polygon")
+        u = u / norm
+        rates = self._inward_normals @ u  # [1] how fast each edge comes closer
+        slack = self._inward_normals @ p - self._offsets  # [m]
+        leaving = rates < 0.0
+        return float((slack[leaving] / -rates[leaving]).min())
+
     def margins(self, points: ArrayLike) -> NDArray:
         """Vectorised :meth:`margin` for an array ``(n, 2)`` of points, in m."""
         return np.array([self.margin(p) for p in matrix("points", points, 2)])

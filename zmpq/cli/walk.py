@@ -1,4 +1,4 @@
-"""``zmpq walk``: plan a walk, stabilize it in the analytic plant, save and plot it."""
+"""``zmpq walk``: plan a walk, stabilize it in a simulated plant, save and plot it."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from zmpq.biped import Biped
 from zmpq.exceptions import InvalidParameterError
 from zmpq.pattern import plan_walk
 from zmpq.plants.disturbances import AXES, Payload, Push
+from zmpq.plants.registry import PLANTS, create_plant
 from zmpq.plots.walk import plot_walk
 from zmpq.simulation import format_summary, save_result, simulate
 from zmpq.stabilizer.settings import StabilizerSettings
@@ -16,7 +17,7 @@ from zmpq.stabilizer.settings import StabilizerSettings
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``walk`` sub-command."""
-    parser = subparsers.add_parser("walk", help="walk in the analytic plant with the QP stabilizer")
+    parser = subparsers.add_parser("walk", help="walk in a simulated plant with the QP stabilizer")
     parser.add_argument("--robot", default="talos", help="robot name or TOML path")
     parser.add_argument("--steps", type=int, default=20, help="number of steps")
     parser.add_argument("--step-length", type=float, default=0.2, help="step length, in m")
@@ -31,6 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--payload", default=None, metavar="MASS:X,Y,Z", help="payload kg at an offset in m"
     )
+    parser.add_argument("--plant", default="analytic", help=f"simulated plant: {', '.join(PLANTS)}")
     parser.add_argument("--solver", default=StabilizerSettings.solver, help="QP backend")
     parser.add_argument("--out", default="out/walk", help="output directory")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -82,14 +84,8 @@ def run(args: argparse.Namespace) -> int:
     settings = StabilizerSettings(solver=args.solver)
     biped = Biped.load(args.robot)
     plan = plan_walk(biped, steps=args.steps, step_length=args.step_length, dt=args.dt)
-    result = simulate(
-        biped,
-        plan,
-        settings,
-        pushes=pushes,
-        payload=payload,
-        progress=False if args.quiet else None,
-    )
+    plant = create_plant(args.plant, biped, pushes=pushes, payload=payload)
+    result = simulate(biped, plan, settings, plant=plant, progress=False if args.quiet else None)
     out = Path(args.out)
     paths = save_result(result, out)
     paths.update(plot_walk(result.log, plan, biped.sole_length, biped.sole_width, out))
