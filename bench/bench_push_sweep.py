@@ -5,22 +5,22 @@ The ankle-strategy impulse bound is :math:`m \\omega d` with
 CoM projection to the double-support polygon edge in the push direction. A
 0.1 s push on the trunk is bisected (6 halvings between 0 and 2 bounds) for
 Talos standing and while walking (push at the start of the second single
-support of a 4-step walk; same bound for comparison). Target: standing
-pushes survived up to at least 0.8 of the bound.
+support of a 4-step walk; same bound for comparison), in the analytic plant
+and in MuJoCo, printed side by side. Targets: standing pushes survived up to
+at least 0.8 of the bound in the analytic plant, 0.5 in MuJoCo.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from zmpq.balance import ankle_impulse_bound
 from zmpq.biped import Biped
 from zmpq.pattern import plan_walk
 from zmpq.plants.disturbances import Push
+from zmpq.plants.registry import PLANTS, create_plant
 from zmpq.simulation import simulate
 from zmpq.walk_plan import WalkPlan
-from zmpq.zmp import GRAVITY
 
 DURATION = 0.1
 DIRECTIONS = {
@@ -29,34 +29,25 @@ DIRECTIONS = {
     "left": (0.0, 1.0),
     "right": (0.0, -1.0),
 }
-TARGET = 0.8
+TARGETS = {"analytic": 0.8, "mujoco": 0.5}
 HALVINGS = 6
 
 
-def ankle_bound(biped: Biped, direction: np.ndarray) -> float:
-    """:math:`m \\omega d` of the standing robot along ``direction``, in N s."""
-    q = biped.reference_configuration()
-    com = biped.com(q)
-    polygon = biped.support_polygon(q)
-    distances = np.linspace(0.0, 0.5, 5001)
-    d = distances[np.argmin([polygon.contains(com[:2] + s * direction) for s in distances])]
-    return biped.mass * math.sqrt(GRAVITY / com[2]) * d
-
-
-def survives(biped: Biped, plan: WalkPlan, push: Push) -> bool:
+def survives(biped: Biped, plan: WalkPlan, push: Push, plant: str) -> bool:
     """Whether the closed loop finishes ``plan`` without a fall."""
-    return not simulate(biped, plan, pushes=[push], progress=False).summary["fell"]
+    simulated = create_plant(plant, biped, pushes=[push])
+    return not simulate(biped, plan, plant=simulated, progress=False).summary["fell"]
 
 
 def largest_fraction(
-    biped: Biped, plan: WalkPlan, unit: np.ndarray, bound: float, start: float
+    biped: Biped, plan: WalkPlan, unit: np.ndarray, bound: float, start: float, plant: str
 ) -> float:
     """Bisect the largest survived impulse, as a fraction of ``bound``."""
     low, high = 0.0, 2.0
     for _ in range(HALVINGS):
         middle = 0.5 * (low + high)
         push = Push(middle * bound / DURATION, (*unit, 0.0), start=start, duration=DURATION)
-        low, high = (middle, high) if survives(biped, plan, push) else (low, middle)
+        low, high = (middle, high) if survives(biped, plan, push, plant) else (low, middle)
     return low
 
 
@@ -77,20 +68,25 @@ def main() -> None:
     )
     walking = plan_walk(biped, steps=4, step_length=0.2, dt=0.001)
     walk_start = walking_push_start(walking)
-    header = (
-        f"{'direction':<9} {'bound N s':>9} {'standing':>9} {'walking':>8}  "
-        f"target standing >= {TARGET}"
-    )
     print(f"Talos, {DURATION} s pushes on the trunk; fractions of m*omega*d")
+    header = (
+        f"{'direction':<9} {'bound N s':>9} | {'analytic':>8} {'walking':>8} | "
+        f"{'mujoco':>8} {'walking':>8} | standing targets {TARGETS['analytic']} / "
+        f"{TARGETS['mujoco']}"
+    )
     print(header)
     print("-" * len(header))
     for name, direction in DIRECTIONS.items():
         unit = np.array(direction)
-        bound = ankle_bound(biped, unit)
-        stand = largest_fraction(biped, standing, unit, bound, start=0.3)
-        walk = largest_fraction(biped, walking, unit, bound, start=walk_start)
-        verdict = "pass" if stand >= TARGET else "FAIL"
-        print(f"{name:<9} {bound:>9.1f} {stand:>9.2f} {walk:>8.2f}  {verdict}")
+        bound = ankle_impulse_bound(biped, unit)
+        row = f"{name:<9} {bound:>9.1f}"
+        verdicts = []
+        for plant in PLANTS:
+            stand = largest_fraction(biped, standing, unit, bound, 0.3, plant)
+            walk = largest_fraction(biped, walking, unit, bound, walk_start, plant)
+            row += f" | {stand:>8.2f} {walk:>8.2f}"
+            verdicts.append("pass" if stand >= TARGETS[plant] else "FAIL")
+        print(f"{row} | {' / '.join(verdicts)}")
 
 
 if __name__ == "__main__":

@@ -3,18 +3,17 @@
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 import pandas as pd
 import pytest
 
+from zmpq.balance import ankle_impulse_bound
 from zmpq.biped import Biped
 from zmpq.pattern import plan_walk
 from zmpq.plants.disturbances import Payload, Push
 from zmpq.simulation import SimulationResult, format_summary, save_result, simulate
 from zmpq.walk_plan import WalkPlan
-from zmpq.zmp import GRAVITY
 
 STEPS = 20
 STEP_LENGTH = 0.2
@@ -80,19 +79,6 @@ def test_unknown_payload_still_walks(talos: Biped) -> None:
     assert_walked(result)
 
 
-def ankle_bound(biped: Biped, direction: np.ndarray) -> float:
-    r"""Impulse bound of the ankle strategy :math:`m \omega d`, in N s."""
-    q = biped.reference_configuration()
-    com = biped.com(q)
-    polygon = biped.support_polygon(q)
-    # distance from the CoM projection to the polygon edge along ``direction``
-    distances = np.linspace(0.0, 0.5, 5001)
-    inside = [polygon.contains(com[:2] + s * direction) for s in distances]
-    d = distances[np.argmin(inside)]
-    omega = math.sqrt(GRAVITY / com[2])
-    return biped.mass * omega * d
-
-
 @pytest.mark.parametrize(
     "direction",
     [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)],
@@ -102,7 +88,7 @@ def test_standing_survives_pushes_at_80_percent_of_the_ankle_bound(
     talos: Biped, direction: tuple[float, float]
 ) -> None:
     unit = np.array(direction)
-    impulse = BOUND_FRACTION * ankle_bound(talos, unit)  # [N s]
+    impulse = BOUND_FRACTION * ankle_impulse_bound(talos, unit)  # [N s]
     push = Push(impulse / PUSH_DURATION, (*direction, 0.0), start=0.3, duration=PUSH_DURATION)
     q = talos.reference_configuration()
     placements = talos.foot_placements(q)
