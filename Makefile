@@ -30,6 +30,7 @@ pytest: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest -q
 
 docs: $(STAMP)
+	rm -rf docs/_autosummary
 	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 test: lint typecheck pytest docs
