@@ -109,3 +109,22 @@ def test_stance_is_planned_and_sensed() -> None:
     assert stance_soles(("right",), both) == ("right",)  # left lifts off while still loaded
     assert stance_soles(both, ("right",)) == ("right",)  # left has not touched down yet
     assert stance_soles(("left",), ()) == ("left",)  # nothing sensed: trust the plan
+
+
+def test_no_sensed_contact_gives_nan_margins_not_a_crash(talos: Biped) -> None:
+    """When the plant senses no sole, the controller trusts the plan and the log says NaN."""
+    from zmpq.plants.pinocchio_plant import PinocchioPlant
+
+    class NumbFeet(PinocchioPlant):
+        @property
+        def contacts(self) -> tuple[str, ...]:
+            return ()
+
+    q = talos.reference_configuration()
+    feet = talos.foot_placements(q)
+    plan = WalkPlan.standing(
+        talos.com(q), feet["left"].translation, feet["right"].translation, 0.05, dt=0.001
+    )
+    log = simulate(talos, plan, plant=NumbFeet(talos), progress=False).log
+    assert (log["stance"] == "left+right").all()
+    assert log["margin_measured_m"].isna().all()

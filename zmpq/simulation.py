@@ -171,7 +171,8 @@ class _Recorder:
         self.ticks = tick + 1
         self.stance[tick] = "+".join(stance) if stance else "none"
         self.zmp_measured[tick] = plant.measured_zmp()
-        polygon = self._support_polygon(plant, stance)
+        touching = plant.contacts
+        polygon = self._support_polygon(plant, tuple(s for s in stance if s in touching))
         if polygon is not None:
             self.extent[tick] = self._extent
         for column, zmp in enumerate((self.zmp_commanded[tick], self.zmp_measured[tick])):
