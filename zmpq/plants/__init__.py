@@ -1,0 +1,1 @@
+"""Simulated plants behind one interface: Pinocchio rigid contacts and MuJoCo."""
