@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from zmpq.biped import Biped
+from zmpq.stabilizer.gait_offsets import GaitOffsets
 from zmpq.stabilizer.model_state import ModelState
 from zmpq.stabilizer.qp import StabilizerProblem, build_qp
 from zmpq.stabilizer.settings import StabilizerSettings
@@ -47,9 +48,7 @@ class Stabilizer:
         last_problem: The QP of the last tick (for inspection).
     """
 
-    def __init__(
-        self, biped: Biped, settings: StabilizerSettings | None = None
-    ) -> None:
+    def __init__(self, biped: Biped, settings: StabilizerSettings | None = None) -> None:
         self.biped = biped
         self.settings = settings if settings is not None else StabilizerSettings()
         check_solver(self.settings.solver)
@@ -85,6 +84,18 @@ class Stabilizer:
         self._previous_tau = solution.tau
         return solution
 
+    def set_gait_offsets(self, offsets: GaitOffsets) -> None:
+        """Offset the posture reference and shift the CoM target by ``offsets``.
+
+        See :mod:`zmpq.stabilizer.gait_offsets`. The offsets hold until the
+        next call; :meth:`GaitOffsets.zeros` restores the plan.
+        """
+        for task in self.tasks:
+            if isinstance(task, PostureTask):
+                task.reference_offset = offsets.angles.copy()
+            elif isinstance(task, CoMTask):
+                task.target_offset = offsets.com_shift_in_world.copy()
+
     def commanded_zmp(self, solution: StabilizerSolution) -> NDArray:
         r"""ZMP of the QP's corner forces, in m (NaN without contact or solution).
 
@@ -107,9 +118,7 @@ def default_tasks(biped: Biped, settings: StabilizerSettings) -> list[Task]:
             settings.com_height_stiffness,
             settings.com_height_damping,
         ),
-        SwingFootTask(
-            settings.swing_weight, settings.swing_stiffness, settings.swing_damping
-        ),
+        SwingFootTask(settings.swing_weight, settings.swing_stiffness, settings.swing_damping),
         TrunkOrientationTask(
             settings.trunk_weight, settings.trunk_stiffness, settings.trunk_damping
         ),

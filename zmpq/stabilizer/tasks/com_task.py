@@ -38,6 +38,10 @@ class CoMTask(Task):
         dcm_gain: :math:`k`, in 1/s.
         height_stiffness: In 1/s^2.
         height_damping: In 1/s.
+
+    Attributes:
+        target_offset: Added to the planned CoM :math:`c_{ref}`, in m; set
+            through :meth:`~zmpq.stabilizer.stabilizer.Stabilizer.set_gait_offsets`.
     """
 
     def __init__(
@@ -52,12 +56,11 @@ class CoMTask(Task):
         self.height_stiffness = height_stiffness
         self.height_damping = height_damping
         self._target = np.zeros(3)
+        self.target_offset = np.zeros(3)
 
-    def desired_acceleration(
-        self, state: ModelState, plan: WalkPlan, tick: int
-    ) -> NDArray:
+    def desired_acceleration(self, state: ModelState, plan: WalkPlan, tick: int) -> NDArray:
         """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2."""
-        c_ref = plan.com_position[tick]
+        c_ref = plan.com_position[tick] + self.target_offset
         v_ref = plan.com_velocity[tick]
         a_ref = plan.com_acceleration[tick]
         c, v = state.com_in_world, state.com_velocity
@@ -65,9 +68,7 @@ class CoMTask(Task):
         dcm_error = (c[:2] - c_ref[:2]) + (v[:2] - v_ref[:2]) / omega  # [m]
         target = self._target
         target[:2] = (
-            a_ref[:2]
-            + omega**2 * (c[:2] - c_ref[:2])
-            - omega * (omega + self.dcm_gain) * dcm_error
+            a_ref[:2] + omega**2 * (c[:2] - c_ref[:2]) - omega * (omega + self.dcm_gain) * dcm_error
         )
         target[2] = (
             a_ref[2]
@@ -76,9 +77,7 @@ class CoMTask(Task):
         )
         return target
 
-    def residual(
-        self, state: ModelState, plan: WalkPlan, tick: int
-    ) -> tuple[NDArray, NDArray]:
+    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(J_com, c_ddot* - J_com_dot v)``, see the class docstring."""
         target = self.desired_acceleration(state, plan, tick)
         return state.com_jacobian, target - state.com_drift

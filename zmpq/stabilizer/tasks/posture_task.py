@@ -27,24 +27,25 @@ class PostureTask(Task):
         weight: Task weight.
         stiffness: :math:`K_p`, in 1/s^2.
         damping: :math:`K_d`, in 1/s.
+
+    Attributes:
+        reference_offset: Added to :math:`q^\circ` (module order, in rad); set
+            through :meth:`~zmpq.stabilizer.stabilizer.Stabilizer.set_gait_offsets`.
     """
 
-    def __init__(
-        self, biped: Biped, weight: float, stiffness: float, damping: float
-    ) -> None:
+    def __init__(self, biped: Biped, weight: float, stiffness: float, damping: float) -> None:
         super().__init__(weight)
         self.stiffness = stiffness
         self.damping = damping
         self._q_indices = biped.joint_q_indices
         self._v_indices = biped.joint_v_indices
         self._posture = biped.reference_configuration()[self._q_indices]
+        self.reference_offset = np.zeros(len(self._q_indices))
         self._selection = np.zeros((len(self._v_indices), biped.nv))
         self._selection[np.arange(len(self._v_indices)), self._v_indices] = 1.0
 
-    def residual(
-        self, state: ModelState, plan: WalkPlan, tick: int
-    ) -> tuple[NDArray, NDArray]:
+    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(S, q_ddot*)`` for the twelve leg joints."""
-        error = self._posture - state.q[self._q_indices]  # [rad]
+        error = self._posture + self.reference_offset - state.q[self._q_indices]  # [rad]
         target = self.stiffness * error - self.damping * state.v[self._v_indices]
         return self._selection, target
