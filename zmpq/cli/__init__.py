@@ -9,7 +9,7 @@ from collections.abc import Sequence
 
 from zmpq.exceptions import ZmpqError
 
-COMMANDS = ("robots", "stand")
+COMMANDS = ("robots", "stand", "learn")
 """Sub-command modules of :mod:`zmpq.cli`; each defines ``register(subparsers)``."""
 
 

@@ -1,0 +1,37 @@
+"""Twelve forgetting Q-learning joint modules re-centre Talos's ZMP after a payload appears.
+
+Talos stands in the analytic plant; from episode 6 on a 10 kg payload sits
+5 cm in front of its trunk, unknown to the stabilizer. The modules adjust the
+leg-joint offsets of the gait; the fixed gait is shown for comparison.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from zmpq.joint_modules.scenarios import Scenario
+from zmpq.joint_modules.settings import TrialSettings
+from zmpq.joint_modules.training import LearningConfig, train
+
+
+def main() -> None:
+    """Train for 16 short episodes and print the ZMP distance to the polygon centre."""
+    config = LearningConfig(
+        "talos", Scenario("payload-shift", change_episode=6), episodes=16, trial=TrialSettings(4.0)
+    )
+    fixed = train(replace(config, method="fixed"), seed=0).episodes
+    learned = train(config, seed=0).episodes
+    print("episode  environment   fixed gait   forgetting modules   (mean ZMP-centre distance)")
+    for episode in range(config.episodes):
+        environment = "payload" if config.scenario.changed(episode) else "no payload"
+        print(
+            f"{episode + 1:7d}  {environment:<12} {1000 * fixed['mean_gap_m'][episode]:7.1f} mm"
+            f"   {1000 * learned['mean_gap_m'][episode]:10.1f} mm"
+        )
+    offsets = {c[7:-4]: v for c, v in learned.iloc[-1].items() if str(c).startswith("offset_")}
+    moved = {name: float(value) for name, value in offsets.items() if value != 0.0}
+    print("final offsets (deg):", moved)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,188 @@
+"""The joint-module layer: state, reward, ZMP-less rejection, scenarios, reproducibility."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from itertools import pairwise
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from zmpq.biped import Biped
+from zmpq.exceptions import InvalidParameterError, UnknownChoiceError
+from zmpq.joint_modules.evaluation import confidence_interval, run_metrics
+from zmpq.joint_modules.joint_module import JointModule
+from zmpq.joint_modules.layer import JointModuleLayer
+from zmpq.joint_modules.scenarios import Scenario
+from zmpq.joint_modules.settings import MissingZmpStateError, ModuleSettings, TrialSettings
+from zmpq.joint_modules.training import LearningConfig, train, train_many
+from zmpq.stabilizer.stabilizer import Stabilizer
+from zmpq.walk_plan import WalkPlan
+
+SHORT = TrialSettings(duration=2.0)
+
+
+@pytest.fixture(scope="module")
+def layer(talos: Biped) -> JointModuleLayer:
+    return JointModuleLayer(talos, ModuleSettings(), seed=1)
+
+
+def test_one_module_per_leg_joint_with_the_axis_of_its_joint(
+    talos: Biped, layer: JointModuleLayer
+) -> None:
+    assert layer.names == talos.module_names
+    observed = {module.name: module.zmp_axis for module in layer.modules}
+    assert observed["left_ankle_pitch"] == observed["right_knee"] == "x"
+    assert observed["left_hip_roll"] == observed["right_ankle_roll"] == "y"
+    assert observed["left_hip_yaw"] == "distance"
+
+
+def test_state_bins_the_error_on_the_module_axis() -> None:
+    module = JointModule("left_ankle_pitch", "pitch", ModuleSettings(), seed=0)
+    edges = ModuleSettings().zmp_edges
+    errors = [edges[0] - 1e-3, *[(a + b) / 2 for a, b in pairwise(edges)], edges[-1] + 1e-3]
+    states = [module.state(error) for error in errors]
+    assert states == sorted(set(states)) and len(states) == module.error_bins
+    zero_offset_bin = len(ModuleSettings().offset_edges_deg) // 2
+    assert states[0] == zero_offset_bin * module.error_bins
+
+
+def test_offsets_move_by_the_action_and_are_clipped() -> None:
+    settings = ModuleSettings(actions_deg=(-1.0, 0.0, 1.0), offset_step_deg=1.0, max_offset_deg=2.0)
+    module = JointModule("left_knee", "pitch", settings, seed=0)
+    module.agent._epsilon = 0.0  # exploit: the optimistic ties are broken at random
+    for _ in range(20):
+        module.act(module.state(0.0))
+        assert abs(module.offset_deg) <= 2.0
+    assert module.offset == pytest.approx(math.radians(module.offset_deg))
+
+
+def test_reward_is_exp_of_minus_alpha_times_the_distance(talos: Biped) -> None:
+    centre, zmp = np.array([0.0, 0.0]), np.array([0.006, -0.008])
+    alpha = 50.0
+    shared = JointModuleLayer(talos, ModuleSettings(reward_alpha=alpha), seed=0)
+    assert shared.rewards(zmp, centre, False) == pytest.approx([math.exp(-alpha * 0.01)] * 12)
+    own = JointModuleLayer(talos, ModuleSettings(reward_gap="own-axis"), seed=0)
+    rewards = dict(zip(own.names, own.rewards(zmp, centre, False), strict=True))
+    assert rewards["left_knee"] == pytest.approx(math.exp(-alpha * 0.006))
+    assert rewards["left_ankle_roll"] == pytest.approx(math.exp(-alpha * 0.008))
+    assert shared.rewards(zmp, centre, True) == [0.0] * 12
+
+
+def test_a_module_that_never_sees_the_zmp_is_rejected(talos: Biped) -> None:
+    blind = ModuleSettings(module_axes={"left_knee": "none"})
+    with pytest.raises(MissingZmpStateError, match="'left_knee'.*cannot balance") as info:
+        JointModuleLayer(talos, blind, seed=0)
+    assert info.value.module == "left_knee"
+    with pytest.warns(UserWarning, match="left_knee"):
+        JointModuleLayer(talos, replace(blind, allow_blind=True), seed=0)
+
+
+def test_bad_module_settings_name_the_value_and_the_choices() -> None:
+    with pytest.raises(UnknownChoiceError, match="'sideways'.*distance"):
+        ModuleSettings(axes={"pitch": "sideways"})
+    with pytest.raises(UnknownChoiceError, match="'sarsa'.*forgetting"):
+        ModuleSettings(learner="sarsa")
+    with pytest.raises(InvalidParameterError, match="actions_deg"):
+        ModuleSettings(actions_deg=(-0.3, 0.0, 0.3), offset_step_deg=0.25)
+    with pytest.raises(InvalidParameterError, match="zmp_edges"):
+        ModuleSettings(zmp_edges=(0.01, -0.01))
+    with pytest.raises(InvalidParameterError, match="settle_time"):
+        TrialSettings(decision_period=0.5, settle_time=0.6)
+
+
+def test_scenario_validation_errors() -> None:
+    with pytest.raises(
+        UnknownChoiceError, match="'earthquake'.*floor-tilt, payload-shift, periodic-pushes"
+    ):
+        Scenario("earthquake", 3)
+    with pytest.raises(InvalidParameterError, match="change_episode"):
+        Scenario("floor-tilt", -1)
+    with pytest.raises(InvalidParameterError, match="episodes"):
+        Scenario.named("floor-tilt", 1)
+    with pytest.raises(InvalidParameterError, match="change_episode.*less than"):
+        LearningConfig("talos", Scenario("floor-tilt", 5), episodes=5)
+    with pytest.raises(UnknownChoiceError, match="'random'.*fixed"):
+        LearningConfig("talos", Scenario("floor-tilt", 1), episodes=5, method="random")
+
+
+def test_floor_tilt_puts_the_static_zmp_behind_the_com_by_height_times_tan(talos: Biped) -> None:
+    """At rest under gravity g (-sin b, 0, -cos b) the ZMP is c_x - z_c tan b (floor frame)."""
+    plant = Scenario("floor-tilt", change_episode=0, tilt_deg=2.0).plant(talos, 0, 3.0)
+    stabilizer = Stabilizer(talos)
+    q = talos.reference_configuration()
+    feet = talos.foot_placements(q)
+    plan = WalkPlan.standing(
+        talos.com(q), feet["left"].translation, feet["right"].translation, 3.0, 0.02
+    )
+    for tick in range(len(plan)):
+        solution = stabilizer.step(plant.q, plant.v, plan, tick, plant.contacts)
+        plant.step(solution.tau, plan.dt)
+    com = talos.com(plant.q)
+    expected = com[0] - com[2] * math.tan(math.radians(2.0))
+    assert plant.fall() is None
+    assert plant.measured_zmp()[0] == pytest.approx(expected, abs=5e-4)
+    assert plant.measured_zmp()[0] < -0.02  # the robot does not know the floor tilted
+
+
+def test_periodic_pushes_cover_the_episode() -> None:
+    pushes = Scenario("periodic-pushes", 0, push_period=1.0, push_duration=0.5).pushes(3.0)
+    assert [push.start for push in pushes] == [0.5, 1.5, 2.5]
+    assert all(push.force_in_world[0] > 0 for push in pushes)
+
+
+def test_payload_appears_at_the_change_episode(talos: Biped) -> None:
+    scenario = Scenario("payload-shift", change_episode=2)
+    masses = [scenario.plant(talos, episode, 1.0).mass for episode in (1, 2)]
+    assert masses[1] - masses[0] == pytest.approx(scenario.payload_after.mass)
+
+
+def _tiny_config(method: str = "forgetting") -> LearningConfig:
+    return LearningConfig(
+        "talos", Scenario("payload-shift", 1), episodes=2, method=method, trial=SHORT
+    )
+
+
+def _without_wall_time(frame: pd.DataFrame) -> pd.DataFrame:
+    return frame.drop(columns=["wall_time_s"])
+
+
+def test_same_seed_same_run_bit_for_bit() -> None:
+    first, second = train(_tiny_config(), seed=7), train(_tiny_config(), seed=7)
+    pd.testing.assert_frame_equal(
+        _without_wall_time(first.episodes), _without_wall_time(second.episodes)
+    )
+    for a, b in zip(first.transitions, second.transitions, strict=True):
+        pd.testing.assert_frame_equal(a, b)
+    other = train(_tiny_config(), seed=8)
+    assert not other.transitions[1].equals(first.transitions[1])
+
+
+def test_results_do_not_depend_on_the_process_count() -> None:
+    jobs = [(_tiny_config(), 0), (_tiny_config("plain"), 1)]
+    serial, parallel = train_many(jobs, 1, False), train_many(jobs, 2, False)
+    for a, b in zip(serial, parallel, strict=True):
+        pd.testing.assert_frame_equal(
+            _without_wall_time(a.episodes), _without_wall_time(b.episodes)
+        )
+
+
+def test_run_metrics_on_a_hand_made_run() -> None:
+    gaps = [0.004] * 4 + [0.012, 0.010, 0.007, 0.004, 0.004, 0.004]
+    episodes = pd.DataFrame(
+        {"mean_gap_m": gaps, "min_margin_m": np.linspace(0.09, 0.08, 10), "fell": [False] * 10}
+    )
+    metrics = run_metrics(episodes, change_episode=4, window=2, tolerance=0.001)
+    assert metrics["gap_before_mm"] == pytest.approx(4.0)
+    assert metrics["gap_after_mm"] == pytest.approx(4.0)
+    assert metrics["recovery_episodes"] == 3 and metrics["recovered"] == 1.0
+    assert metrics["margin_after_mm"] == pytest.approx(80.0)
+
+
+def test_confidence_interval_matches_the_t_quantile() -> None:
+    values = np.array([1.0, 2.0, 3.0, 4.0])
+    mean, low, high = confidence_interval(values)
+    half = 3.182446305284263 * np.std(values, ddof=1) / 2.0  # t(0.975, 3)
+    assert (mean, low, high) == pytest.approx((2.5, 2.5 - half, 2.5 + half))
