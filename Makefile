@@ -11,12 +11,13 @@ OUT ?= out
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
+	$(BIN)/python -m pip install --quiet -e ".[test,docs,mujoco]"
 	touch $(STAMP)
 
 demo: $(STAMP)
 	$(BIN)/zmpq robots
 	$(BIN)/zmpq stand --robot talos
+	$(BIN)/zmpq walk --robot talos --steps 20 --step-length 0.2 --push 4.0:y:80:0.1 --out $(OUT)/walk
 
 lint: $(STAMP)
 	$(BIN)/ruff check zmpq tests bench examples

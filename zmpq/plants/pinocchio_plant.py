@@ -13,7 +13,8 @@ where it touched down. ``pin.constraintDynamics`` solves
 state is integrated with semi-implicit Euler at ``dt`` (1 kHz by default).
 A sole touches down when the walk wants it on the ground and it is within
 ``touchdown_height`` of it; the impact is plastic (``pin.impulseDynamics``
-with zero restitution). A sole lifts off when the walk releases it.
+with zero restitution). A sole lifts off when the walk releases it, unless
+it is the last one on the ground.
 """
 
 from __future__ import annotations
@@ -80,11 +81,7 @@ class PinocchioPlant(Plant):
         )
         self.touchdown_height = touchdown_height
         self.cop_tolerance = cop_tolerance
-        self._q = (
-            biped.reference_configuration()
-            if q is None
-            else vector("q", q, biped.nq).copy()
-        )
+        self._q = biped.reference_configuration() if q is None else vector("q", q, biped.nq).copy()
         self._v = np.zeros(biped.nv) if v is None else vector("v", v, biped.nv).copy()
         self._time = 0.0
         self._tau = np.zeros(biped.nv)
@@ -94,6 +91,7 @@ class PinocchioPlant(Plant):
         self._datas = pin.StdVec_RigidConstraintData()
         self._prox = pin.ProximalSettings(1e-12, 1e-12, 0.0, 1)
         self._wrenches: dict[str, NDArray] = {}
+        self._local: dict[str, NDArray] = {}
         pin.framesForwardKinematics(self.model, self.data, self._q)
         self._min_trunk_height = (
             0.5 * self.data.oMf[self._trunk_id].translation[2]
@@ -136,21 +134,26 @@ class PinocchioPlant(Plant):
         return {side: c.joint2_placement for side, c in self._constraints.items()}
 
     def set_planned_contacts(self, sides: tuple[str, ...]) -> None:
-        """Lift off soles not in ``sides``; touch down those that reach the ground."""
-        changed = False
-        for side in SIDES:
-            if side not in sides and side in self._constraints:
-                del self._constraints[side]
-                changed = True
+        """Touch down the soles of ``sides`` that reach the ground; lift off the others.
+
+        A sole lifts off only if another sole stays on the ground: when the
+        planned touchdown is late, the stance foot keeps carrying the robot
+        (the controller, which uses :attr:`contacts`, keeps it as stance).
+        """
         landing = [
             side
             for side in sides
-            if side not in self._constraints
-            and self._sole_height(side) <= self.touchdown_height
+            if side not in self._constraints and self._sole_height(side) <= self.touchdown_height
         ]
         for side in landing:
             self._constraints[side] = self._anchor(side)
-        if changed or landing:
+        leaving = [side for side in self.contacts if side not in sides]
+        if leaving and len(leaving) < len(self._constraints):
+            for side in leaving:
+                del self._constraints[side]
+        else:
+            leaving = []
+        if leaving or landing:
             self._rebuild()
         if landing:
             self._v = pin.impulseDynamics(
@@ -211,9 +214,7 @@ class PinocchioPlant(Plant):
         placement = self.data.oMf[self.biped.sole_frame_ids[side]]
         rotation = placement.rotation
         yaw = np.arctan2(rotation[1, 0], rotation[0, 0])
-        flat = pin.SE3(
-            pin.utils.rpyToMatrix(0.0, 0.0, yaw), placement.translation * [1, 1, 0]
-        )
+        flat = pin.SE3(pin.utils.rpyToMatrix(0.0, 0.0, yaw), placement.translation * [1, 1, 0])
         constraint = pin.RigidConstraintModel(
             pin.ContactType.CONTACT_6D,
             self.model,
@@ -251,41 +252,47 @@ class PinocchioPlant(Plant):
         for push in active:
             force = push.force_in_world
             lever = rotation @ np.asarray(push.point_in_trunk, dtype=float)  # [m]
-            self._tau += jacobian[:3].T @ force + jacobian[3:].T @ np.cross(
-                lever, force
-            )
+            self._tau += jacobian[:3].T @ force + jacobian[3:].T @ np.cross(lever, force)
 
     def _record_wrenches(self) -> None:
         self._wrenches = {}
+        self._local = {}
         for model, data in zip(self._models, self._datas, strict=True):
             placement = data.oMc1
-            force = placement.rotation @ data.contact_force.linear
-            moment = placement.rotation @ data.contact_force.angular
-            moment += np.cross(placement.translation, force)
+            local = data.contact_force.vector.copy()
+            force = placement.rotation @ local[:3]  # [N] world axes
+            moment = placement.rotation @ local[3:] + _cross(placement.translation, force)
             self._wrenches[model.name] = np.concatenate([force, moment])
-        self._local = {
-            m.name: d.contact_force.vector.copy()
-            for m, d in zip(self._models, self._datas, strict=True)
-        }
+            self._local[model.name] = local
 
     def _detect_fall(self) -> Fall | None:
+        half_length = 0.5 * self.biped.sole_length + self.cop_tolerance
+        half_width = 0.5 * self.biped.sole_width + self.cop_tolerance
         for side, local in self._local.items():
             if local[2] <= 0.0:
                 return Fall(self._time, f"negative normal force on the {side} sole")
-            cop = np.array([-local[4], local[3]]) / local[2]  # [m] sole frame
-            half = np.array([self.biped.sole_length, self.biped.sole_width]) / 2
-            if np.any(np.abs(cop) > half + self.cop_tolerance):
+            cop_x, cop_y = -local[4] / local[2], local[3] / local[2]  # [m] sole frame
+            if abs(cop_x) > half_length or abs(cop_y) > half_width:
                 return Fall(self._time, f"{side} sole CoP left the sole")
-        pin.framesForwardKinematics(self.model, self.data, self._q)
-        if self.data.oMf[self._trunk_id].translation[2] < self._min_trunk_height:
+        if self._trunk_height() < self._min_trunk_height:
             return Fall(self._time, "trunk below its minimum height")
         return None
+
+    def _trunk_height(self) -> float:
+        """Trunk height at the start of the last step (from its joint placements), in m."""
+        frame = self.model.frames[self._trunk_id]
+        return float(self.data.oMi[frame.parentJoint].act(frame.placement.translation)[2])
+
+
+def _cross(a: NDArray, b: NDArray) -> NDArray:
+    """Cross product of two 3-vectors (faster than ``np.cross`` on tiny arrays)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def _add_payload(model: pin.Model, frame_id: int, payload: Payload) -> None:
     frame = model.frames[frame_id]
     offset = frame.placement.act(np.asarray(payload.offset_in_trunk, dtype=float))
     sphere = pin.Inertia.FromSphere(payload.mass, payload.radius)
-    model.inertias[frame.parentJoint] += pin.Inertia(
-        payload.mass, offset, sphere.inertia
-    )
+    model.inertias[frame.parentJoint] += pin.Inertia(payload.mass, offset, sphere.inertia)

@@ -36,9 +36,7 @@ class ForceRegularizationTask(Task):
         super().__init__(weight)
         self._cache: dict[int, tuple[NDArray, NDArray]] = {}
 
-    def residual(
-        self, state: ModelState, plan: WalkPlan, tick: int
-    ) -> tuple[NDArray, NDArray]:
+    def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(I, f°)`` over the ``12 * len(stance)`` force variables."""
         corners = 4 * len(state.stance)
         if corners not in self._cache:
@@ -47,3 +45,16 @@ class ForceRegularizationTask(Task):
                 target[:, 2] = state.mass * GRAVITY / corners
             self._cache[corners] = (np.eye(3 * corners), target.ravel())
         return self._cache[corners]
+
+    def add_cost(
+        self,
+        hessian: NDArray,
+        linear: NDArray,
+        state: ModelState,
+        plan: WalkPlan,
+        tick: int,
+    ) -> None:
+        """Add ``w I`` and ``-w f°``: the same sum as the base class, without products."""
+        _, target = self.residual(state, plan, tick)
+        hessian.flat[:: len(hessian) + 1] += self.weight
+        linear -= self.weight * target
