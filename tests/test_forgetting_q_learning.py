@@ -4,10 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from learning_helpers import play
 
 from zmpq.exceptions import InvalidParameterError
-from zmpq.learning import PAPER_SETTINGS, ForgettingQLearning, QLearning, Transition
+from zmpq.learning import (
+    PAPER_SETTINGS,
+    AgentSettings,
+    Exploration,
+    ForgettingQLearning,
+    QLearning,
+    Transition,
+)
 from zmpq.learning.envs import JointAngleEnv
 
 
@@ -17,9 +26,7 @@ def test_factor_one_is_plain_q_learning_bit_for_bit(actions_deg: tuple) -> None:
         JointAngleEnv(actions_deg=actions_deg),
         JointAngleEnv(actions_deg=actions_deg),
     )
-    forgetting = ForgettingQLearning(
-        11, 2, PAPER_SETTINGS, seed=7, value_forgetting=1.0
-    )
+    forgetting = ForgettingQLearning(11, 2, PAPER_SETTINGS, seed=7, value_forgetting=1.0)
     plain = QLearning(11, 2, PAPER_SETTINGS, seed=7)
     lengths_f = play(forgetting, env_a, episodes=60, seed=7)
     lengths_p = play(plain, env_b, episodes=60, seed=7)
@@ -32,9 +39,7 @@ def test_factor_one_is_plain_q_learning_bit_for_bit(actions_deg: tuple) -> None:
 
 def test_unvisited_pairs_decay_towards_the_default_visited_ones_do_not() -> None:
     factor, default, lr = 0.5, 0.2, PAPER_SETTINGS.learning_rate
-    agent = ForgettingQLearning(
-        2, 2, seed=0, value_forgetting=factor, forgetting_default=default
-    )
+    agent = ForgettingQLearning(2, 2, seed=0, value_forgetting=factor, forgetting_default=default)
     agent.update(Transition(0, 0, 1.0, 1, True))
     agent.update(Transition(0, 1, 2.0, 1, True))
     agent.end_episode()  # all of state 1 is unvisited: 0 -> default + f (0 - default)
@@ -45,16 +50,12 @@ def test_unvisited_pairs_decay_towards_the_default_visited_ones_do_not() -> None
     q00 = default + factor * (lr * 1.0 - default)
     q01 = lr * 2.0 + lr * (2.0 - lr * 2.0)
     q1 = default + factor * (default * (1 - factor) - default)
-    np.testing.assert_allclose(
-        agent.q_table, [[q00, q01], [q1, q1]], rtol=0, atol=1e-15
-    )
+    np.testing.assert_allclose(agent.q_table, [[q00, q01], [q1, q1]], rtol=0, atol=1e-15)
 
 
 def test_repeated_forgetting_is_geometric() -> None:
     factor, default = 0.9, -1.0
-    agent = ForgettingQLearning(
-        1, 1, value_forgetting=factor, forgetting_default=default
-    )
+    agent = ForgettingQLearning(1, 1, value_forgetting=factor, forgetting_default=default)
     agent.update(Transition(0, 0, 3.0, 0, True))
     agent.end_episode()  # visited in this episode: kept
     start = agent.q_table[0, 0]
@@ -81,7 +82,27 @@ def test_bad_forgetting_factor_is_rejected(factor: float) -> None:
 
 
 def test_bad_forgetting_default_is_rejected() -> None:
-    with pytest.raises(
-        InvalidParameterError, match="`forgetting_default` must be a finite"
-    ):
+    with pytest.raises(InvalidParameterError, match="`forgetting_default` must be a finite"):
         ForgettingQLearning(2, 2, forgetting_default=float("inf"))
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    seed=st.integers(0, 2**31),
+    learning_rate=st.floats(0.05, 1.0),
+    gamma=st.floats(0.0, 0.99),
+    epsilon=st.floats(0.0, 1.0),
+    decay=st.floats(0.5, 1.0),
+)
+def test_factor_one_matches_q_learning_for_any_settings(
+    seed: int, learning_rate: float, gamma: float, epsilon: float, decay: float
+) -> None:
+    settings = AgentSettings(learning_rate, gamma, epsilon, decay, Exploration.paper())
+    forgetting = ForgettingQLearning(6, 2, settings, seed=seed, value_forgetting=1.0)
+    plain = QLearning(6, 2, settings, seed=seed)
+    env_a, env_b = (
+        JointAngleEnv(goal_deg=5.0, max_steps=30),
+        JointAngleEnv(goal_deg=5.0, max_steps=30),
+    )
+    assert play(forgetting, env_a, 8, seed=seed) == play(plain, env_b, 8, seed=seed)
+    assert np.array_equal(forgetting.q_table, plain.q_table)

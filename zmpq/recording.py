@@ -11,7 +11,8 @@ and renamed into place when the writer closes without error, so an interrupted
 run leaves either the previous files or the complete new ones.
 
 The CSV copy holds one file per frame, ``<workbook stem>/<sheet name>.csv``,
-unsplit.
+unsplit. Floats keep 16 significant digits in the workbook (openpyxl's
+format; Excel itself shows 15) and every digit in the CSV.
 """
 
 from __future__ import annotations
@@ -86,9 +87,7 @@ class WorkbookWriter:
         self, path: str | Path, *, csv: bool = True, max_rows: int = EXCEL_MAX_ROWS
     ) -> None:
         if not 2 <= max_rows <= EXCEL_MAX_ROWS:
-            raise InvalidParameterError(
-                "max_rows", max_rows, f"in [2, {EXCEL_MAX_ROWS}]"
-            )
+            raise InvalidParameterError("max_rows", max_rows, f"in [2, {EXCEL_MAX_ROWS}]")
         self.path = Path(path)
         self.csv_dir = self.path.with_suffix("") if csv else None
         self.max_rows = max_rows
@@ -132,9 +131,7 @@ class WorkbookWriter:
         values = frame.astype(object).to_numpy()
         written = []
         for part, start in enumerate(range(0, max(len(frame), 1), per_sheet), start=1):
-            title = (
-                base if part == 1 else sheet_name(f"{base} p{part}", self.sheet_names)
-            )
+            title = base if part == 1 else sheet_name(f"{base} p{part}", self.sheet_names)
             sheet = self._book.create_sheet(title)
             for row in header:
                 sheet.append(row)
