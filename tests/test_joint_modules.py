@@ -18,6 +18,7 @@ from zmpq.joint_modules.layer import JointModuleLayer
 from zmpq.joint_modules.scenarios import Scenario
 from zmpq.joint_modules.settings import MissingZmpStateError, ModuleSettings, TrialSettings
 from zmpq.joint_modules.training import LearningConfig, train, train_many
+from zmpq.learning.agent import AgentSettings
 from zmpq.stabilizer.stabilizer import Stabilizer
 from zmpq.walk_plan import WalkPlan
 
@@ -50,12 +51,21 @@ def test_state_bins_the_error_on_the_module_axis() -> None:
 
 
 def test_offsets_move_by_the_action_and_are_clipped() -> None:
-    settings = ModuleSettings(actions_deg=(-1.0, 0.0, 1.0), offset_step_deg=1.0, max_offset_deg=2.0)
+    settings = ModuleSettings(
+        actions_deg=(-1.0, 0.0, 1.0),
+        offset_step_deg=1.0,
+        max_offset_deg=2.0,
+        agent=AgentSettings(epsilon=1.0),  # every action drawn at random
+    )
     module = JointModule("left_knee", "pitch", settings, seed=0)
-    module.agent._epsilon = 0.0  # exploit: the optimistic ties are broken at random
-    for _ in range(20):
-        module.act(module.state(0.0))
-        assert abs(module.offset_deg) <= 2.0
+    seen = set()
+    for _ in range(40):
+        before = module.offset_deg
+        choice = module.act(module.state(0.0))
+        step = settings.actions_deg[choice.action]
+        assert module.offset_deg == min(max(before + step, -2.0), 2.0)
+        seen.add(module.offset_deg)
+    assert seen == {-2.0, -1.0, 0.0, 1.0, 2.0}
     assert module.offset == pytest.approx(math.radians(module.offset_deg))
 
 

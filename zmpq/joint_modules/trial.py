@@ -1,10 +1,12 @@
 r"""One learning episode: a fixed-length standing trial split into decision steps.
 
-The episode starts at the reference posture with zero offsets. The first
+The plant starts at the reference posture, the modules with the offsets of
+the previous episode (zero with ``TrialSettings.reset_offsets``). The first
 decision period only observes the ZMP; then, every ``decision_period``, all
 modules act (their offsets change, the stabilizer gets the new
 :class:`~zmpq.stabilizer.gait_offsets.GaitOffsets`), the plant runs for the
-period, and the reward comes from the mean measured ZMP :math:`\bar p` over it:
+period, and the reward comes from the mean measured ZMP :math:`\bar p` over
+the period after its ``settle_time``:
 
 .. math:: r = e^{-\alpha \lVert \bar p - p_c \rVert}
 
