@@ -20,6 +20,7 @@ PLOTS = ("reward", "zmp", "epsilon", "offsets")
 
 
 def _save(figure: plt.Figure, path: Path) -> None:
+    figure.tight_layout()
     tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.png")
     figure.savefig(tmp, dpi=110)
     plt.close(figure)
@@ -70,11 +71,14 @@ def plot_runs(
     _finish(axes, change_episode, "epsilon", "exploration rate")
     _save(figure, paths["epsilon"])
     figure, axes = plt.subplots(figsize=(8, 5))
-    for name in runs[0].module_names:
+    names = runs[0].module_names
+    for index, name in enumerate(names):
         axes.plot(
             np.arange(1, len(runs[0].episodes) + 1),
             _per_episode(runs, f"offset_{name}_deg").mean(axis=1),
             label=name,
+            color=f"C{index % (len(names) // 2)}",
+            linestyle="-" if index < len(names) // 2 else "--",
         )
     _finish(axes, change_episode, "offset at episode end, deg", "module offsets (mean over seeds)")
     axes.legend(fontsize=6, ncol=3)
