@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 import os
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -57,7 +59,8 @@ def simulate(
 
     Each tick: the plant is told the planned contacts, the stabilizer reads the
     measured state and the soles in contact and returns torques, the plant
-    advances by ``plan.dt``.
+    advances by ``plan.dt``. Python's cyclic garbage collector is paused
+    during the loop (it caused most tick-time outliers).
 
     Log columns: ``time_s``, ``q_0..q_18``, ``v_0..v_17``, ``com_{x,y,z}_m``
     (controller's model), ``zmp_{planned,commanded,measured}_{x,y}_m``,
@@ -89,20 +92,39 @@ def simulate(
     recorder = _Recorder(biped, len(plan))
     show = sys.stderr.isatty() if progress is None else progress
     start = time.perf_counter()
-    for tick in tqdm(range(len(plan)), disable=not show, desc="walk", unit="tick"):
-        plant.set_planned_contacts(plan.support_sides(tick))
-        stance = plant.contacts
-        before = time.perf_counter()
-        solution = stabilizer.step(plant.q, plant.v, plan, tick, stance)
-        tick_time = time.perf_counter() - before
-        recorder.before_step(tick, plan, plant, stabilizer, solution, tick_time)
-        plant.step(solution.tau, plan.dt)
-        recorder.after_step(tick, plant, stance)
-        if plant.fall() is not None:
-            break
+    with _collector_paused():
+        for tick in tqdm(range(len(plan)), disable=not show, desc="walk", unit="tick"):
+            plant.set_planned_contacts(plan.support_sides(tick))
+            stance = plant.contacts
+            before = time.perf_counter()
+            solution = stabilizer.step(plant.q, plant.v, plan, tick, stance)
+            tick_time = time.perf_counter() - before
+            recorder.before_step(tick, plan, plant, stabilizer, solution, tick_time)
+            plant.step(solution.tau, plan.dt)
+            recorder.after_step(tick, plant, stance)
+            if plant.fall() is not None:
+                break
     wall = time.perf_counter() - start
     log = recorder.dataframe(plan)
     return SimulationResult(log, _summary(biped, stabilizer, plant, log, wall))
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector (its pauses were most tick p99 spikes).
+
+    The loop's objects are freed by reference counting; cycles, if any, are
+    collected when the loop ends.
+    """
+    was_enabled = gc.isenabled()
+    gc.collect()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+        gc.collect()
 
 
 class _Recorder:
@@ -123,8 +145,9 @@ class _Recorder:
         self.status = np.empty(ticks, dtype=object)
         self.stance = np.empty(ticks, dtype=object)
         self.times = np.zeros((ticks, 2))
-        self._polygon_key: tuple[Any, ...] = ()
+        self._polygon_key: tuple[str, ...] = ()
         self._polygon: SupportPolygon | None = None
+        self._extent = np.full(4, np.nan)
 
     def before_step(
         self,
@@ -149,25 +172,26 @@ class _Recorder:
         self.zmp_measured[tick] = plant.measured_zmp()
         polygon = self._support_polygon(plant, stance)
         if polygon is not None:
-            self.extent[tick, :2] = polygon.vertices.min(axis=0)
-            self.extent[tick, 2:] = polygon.vertices.max(axis=0)
+            self.extent[tick] = self._extent
         for column, zmp in enumerate((self.zmp_commanded[tick], self.zmp_measured[tick])):
             usable = polygon is not None and math.isfinite(zmp.sum())
             self.margins[tick, column] = polygon.margin(zmp) if usable else np.nan  # type: ignore[union-attr]
 
     def _support_polygon(self, plant: Plant, stance: tuple[str, ...]) -> SupportPolygon | None:
-        anchors = getattr(plant, "anchors", None)
-        placements = anchors if anchors is not None else self.biped.foot_placements(plant.q)
         if not stance:
+            self._polygon_key = ()
             return None
-        key = tuple((side, *np.round(placements[side].translation, 9)) for side in stance)
-        if key != self._polygon_key:
-            self._polygon_key = key
+        if stance != self._polygon_key:  # soles do not move while in contact
+            self._polygon_key = stance
+            anchors = getattr(plant, "anchors", None)
+            placements = anchors if anchors is not None else self.biped.foot_placements(plant.q)
             self._polygon = SupportPolygon.from_soles(
                 [placements[side] for side in stance],
                 self.biped.sole_length,
                 self.biped.sole_width,
             )
+            vertices = self._polygon.vertices
+            self._extent = np.concatenate([vertices.min(axis=0), vertices.max(axis=0)])
         return self._polygon
 
     def dataframe(self, plan: WalkPlan) -> pd.DataFrame:
