@@ -38,6 +38,10 @@ class CoMTask(Task):
         dcm_gain: :math:`k`, in 1/s.
         height_stiffness: In 1/s^2.
         height_damping: In 1/s.
+
+    Attributes:
+        target_offset: Added to the planned CoM :math:`c_{ref}`, in m; set
+            through :meth:`~zmpq.stabilizer.stabilizer.Stabilizer.set_gait_offsets`.
     """
 
     def __init__(
@@ -51,6 +55,7 @@ class CoMTask(Task):
         self.dcm_gain = dcm_gain
         self.height_stiffness = height_stiffness
         self.height_damping = height_damping
+        self.target_offset = np.zeros(3)
 
     def desired_acceleration(self, state: ModelState, plan: WalkPlan, tick: int) -> NDArray:
         """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2.
@@ -58,7 +63,7 @@ class CoMTask(Task):
         Expanding the DCM law gives a PD on the CoM with gains
         :math:`k \\omega` (1/s^2) and :math:`\\omega + k` (1/s) horizontally.
         """
-        c_ref = plan.com_position[tick]
+        c_ref = plan.com_position[tick] + self.target_offset
         omega = math.sqrt(GRAVITY / c_ref[2])  # [1/s]
         k = self.dcm_gain
         stiffness = np.array([k * omega, k * omega, self.height_stiffness])  # [1/s^2]
