@@ -63,7 +63,11 @@ class JointModuleLayer:
         ]
 
     def rewards(self, zmp_in_world: NDArray, centre_in_world: NDArray, fell: bool) -> list[float]:
-        """Each module's reward :math:`e^{-\\alpha g}` (0 after a fall), see :mod:`.settings`."""
+        """Each module's reward :math:`e^{-\\alpha g}` (0 after a fall).
+
+        The gap :math:`g` and :math:`\\alpha` are set in
+        :mod:`zmpq.joint_modules.settings`.
+        """
         if fell or not np.isfinite(zmp_in_world).all():
             return [0.0] * len(self.modules)
         alpha = self.settings.reward_alpha
