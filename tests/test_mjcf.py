@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pinocchio as pin
@@ -130,3 +133,34 @@ def test_bad_settings() -> None:
         MjcfSettings(timestep=0.004, contact_time_constant=0.005)
     with pytest.raises(InvalidParameterError, match="`floor_pitch` must be in"):
         MjcfSettings(floor_pitch=1.0)
+
+
+def test_visual_meshes_resolved_and_placed_as_in_pinocchio(talos: Biped) -> None:
+    """package:// meshes load from example-robot-data, sit where Pinocchio puts
+    them, and change no inertia."""
+    xml = build_mjcf(talos, MjcfSettings(visual_meshes=True))
+    files = re.findall(r'<mesh name="[^"]+" file="([^"]+)"', xml)
+    assert len(files) > 40
+    assert all(Path(f).is_absolute() and Path(f).is_file() for f in files)
+    model = mujoco.MjModel.from_xml_string(xml)
+    plain = mujoco.MjModel.from_xml_string(build_mjcf(talos))
+    np.testing.assert_array_equal(model.body_mass, plain.body_mass)
+    np.testing.assert_array_equal(model.body_inertia, plain.body_inertia)
+    geometry = talos.visual_geometry()
+    q = talos.random_configuration(np.random.default_rng(6))
+    data = mujoco_state(model, q, np.zeros(talos.nv))
+    geometry_data = pin.GeometryData(geometry)
+    pin.updateGeometryPlacements(talos.model, talos.model.createData(), geometry, geometry_data, q)
+    for index, placement in enumerate(geometry_data.oMg):
+        name = f"visual_{index}"
+        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name) < 0:
+            continue  # a mesh format MuJoCo does not read
+        # MuJoCo re-centres a mesh on its centroid (mesh_pos, mesh_quat): undo
+        # that to find where the mesh's own origin is in the world.
+        geom = data.geom(name)
+        mesh = model.geom_dataid[model.geom(name).id]
+        mesh_rotation = np.zeros(9)
+        mujoco.mju_quat2Mat(mesh_rotation, model.mesh_quat[mesh])
+        shift = mesh_rotation.reshape(3, 3).T @ model.mesh_pos[mesh]
+        origin = geom.xpos - geom.xmat.reshape(3, 3) @ shift
+        np.testing.assert_allclose(origin, placement.translation, atol=1e-9)

@@ -16,6 +16,7 @@ from zmpq.exceptions import (
     RobotDescriptionError,
     UnknownChoiceError,
 )
+from zmpq.resources import share_dir
 from zmpq.support import SupportPolygon
 from zmpq.validation import vector
 from zmpq.zmp import multibody_zmp
@@ -190,6 +191,31 @@ class Biped:
         q[idx] = np.clip(q[idx] + rng.uniform(-spread, spread, 12), low, high)
         return q
 
+    def visual_geometry(self) -> pin.GeometryModel:
+        """Visual meshes of the reduced model, attached to its joints.
+
+        The URDF's ``package://`` mesh URIs are resolved below the installed
+        example-robot-data (no environment variable); meshes of locked links
+        are moved onto the joint they are now fixed to. Loading takes about
+        0.6 s on Talos, so it is done only on request.
+        """
+        full_model = _build_full_model(self.description)
+        q_full = _reference_posture(full_model, self.description)
+        try:
+            geometry = pin.buildGeomFromUrdf(
+                full_model,
+                str(self.description.urdf),
+                pin.GeometryType.VISUAL,
+                package_dirs=[str(share_dir())],
+            )
+        except (RuntimeError, ValueError) as err:
+            raise RobotDescriptionError(
+                self.description.urdf, f"cannot load meshes: {err}"
+            ) from err
+        locked = _locked_joints(full_model, self.description)
+        _, reduced = pin.buildReducedModel(full_model, geometry, locked, q_full)
+        return reduced
+
     def _kinematics(self, q: NDArray) -> pin.Data:
         pin.forwardKinematics(self.model, self.data, q)
         return self.data
@@ -240,6 +266,14 @@ def _reference_posture(model: pin.Model, description: RobotDescription) -> NDArr
 
 
 def _reduce(model: pin.Model, q_full: NDArray, description: RobotDescription) -> pin.Model:
+    reduced = pin.buildReducedModel(model, _locked_joints(model, description), q_full)
+    if reduced.nv != 18:
+        raise JointCountError(description.source, reduced.nv - 6, "degrees of freedom left")
+    return reduced
+
+
+def _locked_joints(model: pin.Model, description: RobotDescription) -> list[int]:
+    """Ids of the joints to lock: all but the root and the twelve leg joints."""
     leg_ids = []
     for name in description.joint_names:
         if not model.existJointName(name):
@@ -254,11 +288,7 @@ def _reduce(model: pin.Model, q_full: NDArray, description: RobotDescription) ->
         leg_ids.append(joint_id)
     if len(set(leg_ids)) != len(leg_ids):
         raise JointCountError(description.source, len(set(leg_ids)), "repeated joints")
-    locked = [j for j in range(2, model.njoints) if j not in leg_ids]
-    reduced = pin.buildReducedModel(model, locked, q_full)
-    if reduced.nv != 18:
-        raise JointCountError(description.source, reduced.nv - 6, "degrees of freedom left")
-    return reduced
+    return [j for j in range(2, model.njoints) if j not in leg_ids]
 
 
 def _ensure_sole_frame(model: pin.Model, description: RobotDescription, side: str) -> int:

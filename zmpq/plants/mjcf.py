@@ -17,6 +17,7 @@ inverses convert.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from xml.etree import ElementTree
 
 import numpy as np
@@ -28,6 +29,9 @@ from zmpq.description import SIDES
 from zmpq.exceptions import RobotDescriptionError
 from zmpq.plants.disturbances import Payload
 from zmpq.validation import in_range, positive
+
+MESH_SUFFIXES = (".stl", ".obj")
+"""Mesh formats MuJoCo reads; other visual meshes (e.g. COLLADA) are skipped."""
 
 HINGE_AXES = {"JointModelRX": "1 0 0", "JointModelRY": "0 1 0", "JointModelRZ": "0 0 1"}
 
@@ -46,6 +50,9 @@ class MjcfSettings:
         floor_roll: Floor inclination about the world x axis, in rad.
         joint_damping: Viscous damping of the leg joints, in N m s/rad.
         armature: Rotor inertia added to each leg joint, in kg m^2.
+        visual_meshes: Add the URDF's visual meshes (STL and OBJ files,
+            ``package://`` URIs resolved) as massless, non-colliding geoms,
+            for viewers; the physics does not change.
     """
 
     timestep: float = 0.001
@@ -56,6 +63,7 @@ class MjcfSettings:
     floor_roll: float = 0.0
     joint_damping: float = 0.0
     armature: float = 0.0
+    visual_meshes: bool = False
 
     def __post_init__(self) -> None:
         positive("timestep", self.timestep)
@@ -186,7 +194,37 @@ def build_mjcf(
     _sole_elements(bodies, biped, settings)
     if payload is not None:
         _payload_body(bodies, biped, payload)
+    if settings.visual_meshes:
+        _visual_meshes(root, bodies, biped)
     return ElementTree.tostring(root, encoding="unicode")
+
+
+def _visual_meshes(
+    root: ElementTree.Element, bodies: dict[int, ElementTree.Element], biped: Biped
+) -> None:
+    assets = ElementTree.SubElement(root, "asset")
+    for index, geometry in enumerate(biped.visual_geometry().geometryObjects):
+        path = Path(geometry.meshPath)
+        if path.suffix.lower() not in MESH_SUFFIXES:
+            continue
+        name = f"visual_{index}"
+        ElementTree.SubElement(
+            assets, "mesh", name=name, file=str(path), scale=_numbers(geometry.meshScale)
+        )
+        placement = geometry.placement  # in the frame of its parent joint
+        ElementTree.SubElement(
+            bodies[geometry.parentJoint],
+            "geom",
+            name=name,
+            type="mesh",
+            mesh=name,
+            pos=_numbers(placement.translation),
+            quat=_numbers(_quaternion_wxyz(placement.rotation)),
+            contype="0",
+            conaffinity="0",
+            group="1",
+            mass="0",
+        )
 
 
 def _payload_body(bodies: dict[int, ElementTree.Element], biped: Biped, payload: Payload) -> None:
