@@ -32,7 +32,7 @@ from zmpq.plants.mjcf import (
     qvel_from_v,
     v_from_qvel,
 )
-from zmpq.plants.plant import Fall, Plant
+from zmpq.plants.plant import Fall, Plant, ground_cop
 from zmpq.validation import vector
 
 
@@ -135,12 +135,7 @@ class MujocoPlant(Plant):
 
     def measured_zmp(self) -> NDArray:
         """CoP ``[x, y]`` of the contact wrenches on ``z = 0``, in m (NaN if none)."""
-        if not self._wrenches:
-            return np.full(2, np.nan)
-        total = np.sum(list(self._wrenches.values()), axis=0)
-        if total[2] <= 0.0:
-            return np.full(2, np.nan)
-        return np.array([-total[4] / total[2], total[3] / total[2]])
+        return ground_cop(self._wrenches)
 
     def fall(self) -> Fall | None:
         """The first fall detected, or ``None``."""

@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from zmpq.biped import Biped
 from zmpq.plants.disturbances import Payload, Push
-from zmpq.plants.plant import Fall, Plant
+from zmpq.plants.plant import Fall, Plant, ground_cop
 from zmpq.validation import positive, vector
 
 SIDES = ("left", "right")
@@ -197,14 +197,7 @@ class PinocchioPlant(Plant):
 
     def measured_zmp(self) -> NDArray:
         """CoP of the last step's contact wrenches on ``z = 0``, in m."""
-        if not self._wrenches:
-            return np.full(2, np.nan)
-        total = np.zeros(6)
-        for wrench in self._wrenches.values():
-            total += wrench
-        if total[2] <= 0.0:
-            return np.full(2, np.nan)
-        return np.array([-total[4] / total[2], total[3] / total[2]])
+        return ground_cop(self._wrenches)
 
     def fall(self) -> Fall | None:
         """The first fall detected, or ``None``."""

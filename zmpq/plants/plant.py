@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from dataclasses import dataclass
 
+import numpy as np
 from numpy.typing import NDArray
 
 
@@ -73,3 +75,19 @@ class Plant(ABC):
     @abstractmethod
     def fall(self) -> Fall | None:
         """The fall detected so far, or ``None``."""
+
+
+def ground_cop(wrenches: Mapping[str, NDArray]) -> NDArray:
+    """CoP ``[x, y]`` on ``z = 0`` of sole wrenches about the world origin, in m.
+
+    Returns NaN when no sole carries a positive normal force (no CoP exists).
+    Shared by the plants' :meth:`Plant.measured_zmp`.
+    """
+    if not wrenches:
+        return np.full(2, np.nan)
+    total = np.zeros(6)
+    for wrench in wrenches.values():
+        total += wrench
+    if total[2] <= 0.0:
+        return np.full(2, np.nan)
+    return np.array([-total[4] / total[2], total[3] / total[2]])
