@@ -19,6 +19,7 @@ from matplotlib.patches import Polygon
 from numpy.typing import NDArray
 
 from zmpq.footsteps import Footstep
+from zmpq.plots.layout import legend_outside, top_view_figure
 from zmpq.walk_plan import WalkPlan
 
 PHASE_COLORS = {"left": "tab:blue", "right": "tab:red"}
@@ -95,8 +96,8 @@ def footprints_figure(plan: WalkPlan, sole_length: float, sole_width: float) -> 
         sole_length: Sole length, in m.
         sole_width: Sole width, in m.
     """
-    figure = Figure(figsize=(10, 5), layout="constrained")
-    ax = figure.subplots()
+    points = np.vstack([plan.left_foot.position[:, :2], plan.right_foot.position[:, :2]])
+    figure, ax = top_view_figure(points, pad=max(sole_length, sole_width))
     for step in footprints(plan):
         corners: NDArray = step.corners(sole_length, sole_width)
         ax.add_patch(
@@ -106,11 +107,10 @@ def footprints_figure(plan: WalkPlan, sole_length: float, sole_width: float) -> 
     ax.plot(*plan.zmp_reference.T, "k--", lw=1.0, label="ZMP reference")
     ax.plot(*plan.zmp_planned.T, color="tab:orange", lw=1.2, label="planned ZMP")
     ax.plot(*plan.com_position[:, :2].T, color="tab:green", lw=1.8, label="CoM")
-    ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper left")
+    legend_outside(ax)
     ax.set_title("Footprints seen from above (blue left, red right)")
     return figure
 

@@ -19,6 +19,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
+from zmpq.plots.layout import legend_outside, top_view_figure
 from zmpq.support import sole_corners
 from zmpq.walk_plan import WalkPlan
 
@@ -86,8 +87,8 @@ def _zmp_figure(log: pd.DataFrame) -> Figure:
 def _top_view_figure(
     log: pd.DataFrame, plan: WalkPlan, sole_length: float, sole_width: float
 ) -> Figure:
-    figure = Figure(figsize=(10, 4), layout="constrained")
-    ax = figure.add_subplot(1, 1, 1)
+    points = np.vstack([plan.left_foot.position[:, :2], plan.right_foot.position[:, :2]])
+    figure, ax = top_view_figure(points, pad=max(sole_length, sole_width))
     colors = {"left": "tab:blue", "right": "tab:red"}
     for side in ("left", "right"):
         foot = plan.foot(side)
@@ -100,10 +101,9 @@ def _top_view_figure(
     ax.plot(log["com_x_m"], log["com_y_m"], "k-", lw=1, label="CoM")
     ax.plot(log["zmp_commanded_x_m"], log["zmp_commanded_y_m"], lw=0.8, label="commanded ZMP")
     ax.plot(log["zmp_measured_x_m"], log["zmp_measured_y_m"], "--", lw=0.8, label="measured ZMP")
-    ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    ax.legend(loc="best", fontsize=8)
+    legend_outside(ax)
     ax.grid(alpha=0.3)
     return figure
 
