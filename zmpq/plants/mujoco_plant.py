@@ -32,7 +32,7 @@ from zmpq.plants.mjcf import (
     qvel_from_v,
     v_from_qvel,
 )
-from zmpq.plants.plant import Fall, Plant, ground_cop
+from zmpq.plants.plant import Fall, Plant
 from zmpq.validation import vector
 
 
@@ -63,6 +63,7 @@ class MujocoPlant(Plant):
         min_trunk_height: float | None = None,
         max_sole_tilt: float = 0.05,
     ) -> None:
+        super().__init__()
         self.biped = biped
         self.settings = settings or MjcfSettings()
         self.model = mujoco.MjModel.from_xml_string(build_mjcf(biped, self.settings, payload))
@@ -82,7 +83,6 @@ class MujocoPlant(Plant):
         self._min_trunk_height = (
             0.5 * self._trunk_height() if min_trunk_height is None else min_trunk_height
         )
-        self._fall: Fall | None = None
         self._wrenches = self._sole_wrenches()
 
     @property
@@ -128,18 +128,6 @@ class MujocoPlant(Plant):
         self._wrenches = self._sole_wrenches()
         if self._fall is None:
             self._fall = self._detect_fall()
-
-    def contact_wrenches(self) -> dict[str, NDArray]:
-        """Ground wrench on each loaded sole, about the world origin."""
-        return dict(self._wrenches)
-
-    def measured_zmp(self) -> NDArray:
-        """CoP ``[x, y]`` of the contact wrenches on ``z = 0``, in m (NaN if none)."""
-        return ground_cop(self._wrenches)
-
-    def fall(self) -> Fall | None:
-        """The first fall detected, or ``None``."""
-        return self._fall
 
     def _trunk_height(self) -> float:
         rotation = self.data.xmat[self._trunk_body].reshape(3, 3)

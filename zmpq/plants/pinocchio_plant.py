@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from zmpq.biped import Biped
 from zmpq.plants.disturbances import Payload, Push
-from zmpq.plants.plant import Fall, Plant, ground_cop
+from zmpq.plants.plant import Fall, Plant
 from zmpq.validation import positive, vector
 
 SIDES = ("left", "right")
@@ -68,6 +68,7 @@ class PinocchioPlant(Plant):
         min_trunk_height: float | None = None,
         cop_tolerance: float = 1e-4,
     ) -> None:
+        super().__init__()
         self.biped = biped
         self.model, self._trunk_id = _plant_model(biped, payload)
         trunk = self.model.frames[self._trunk_id]
@@ -88,9 +89,7 @@ class PinocchioPlant(Plant):
         self._v = np.zeros(biped.nv) if v is None else vector("v", v, biped.nv).copy()
         self._time = 0.0
         self._tau = np.zeros(biped.nv)
-        self._fall: Fall | None = None
         self._prox = pin.ProximalSettings(1e-12, 1e-12, 0.0, 1)
-        self._wrenches: dict[str, NDArray] = {}
         self._local: dict[str, NDArray] = {}
         self._min_trunk_height = (
             0.5 * self._trunk_height_at(self._q) if min_trunk_height is None else min_trunk_height
@@ -190,18 +189,6 @@ class PinocchioPlant(Plant):
         self._time += dt
         if self._fall is None:
             self._fall = self._detect_fall()
-
-    def contact_wrenches(self) -> dict[str, NDArray]:
-        """Ground wrench on each sole in contact at the last step, about the origin."""
-        return dict(self._wrenches)
-
-    def measured_zmp(self) -> NDArray:
-        """CoP of the last step's contact wrenches on ``z = 0``, in m."""
-        return ground_cop(self._wrenches)
-
-    def fall(self) -> Fall | None:
-        """The first fall detected, or ``None``."""
-        return self._fall
 
     def _anchor(self, side: str) -> pin.RigidConstraintModel:
         frame = self.model.frames[self.biped.sole_frame_ids[side]]

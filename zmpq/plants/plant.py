@@ -30,7 +30,15 @@ class Plant(ABC):
     so the same loop runs against the analytic plant, another physics engine
     or hardware. Wrenches are ``[f, n]``: force (N) and moment about the
     world origin (N m), world axes, exerted by the ground on the robot.
+
+    Subclasses call ``super().__init__()`` and keep two attributes up to date
+    after every step: ``_wrenches``, the ground wrench per sole in contact,
+    and ``_fall``, the first :class:`Fall` detected (or ``None``).
     """
+
+    def __init__(self) -> None:
+        self._wrenches: dict[str, NDArray] = {}
+        self._fall: Fall | None = None
 
     @property
     @abstractmethod
@@ -64,17 +72,17 @@ class Plant(ABC):
     def step(self, torques: NDArray, dt: float) -> None:
         """Advance by ``dt`` (s) with joint ``torques`` (N m, ``(12,)``)."""
 
-    @abstractmethod
     def contact_wrenches(self) -> dict[str, NDArray]:
         """Ground wrench ``(6,)`` on each sole in contact, about the world origin."""
+        return dict(self._wrenches)
 
-    @abstractmethod
     def measured_zmp(self) -> NDArray:
-        """CoP ``[x, y]`` of the contact wrenches on the ground, in m (NaN if none)."""
+        """CoP ``[x, y]`` of the contact wrenches on ``z = 0``, in m (NaN if none)."""
+        return ground_cop(self._wrenches)
 
-    @abstractmethod
     def fall(self) -> Fall | None:
-        """The fall detected so far, or ``None``."""
+        """The first fall detected so far, or ``None``."""
+        return self._fall
 
 
 def ground_cop(wrenches: Mapping[str, NDArray]) -> NDArray:
