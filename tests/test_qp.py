@@ -120,11 +120,19 @@ def test_joint_accelerations_respect_the_limit_horizon(talos: Biped) -> None:
     assert np.all(reached >= talos.model.lowerPositionLimit[idx_q] - 1e-9)
 
 
-def test_problem_sizes(talos: Biped) -> None:
-    for stance, variables in ((("left", "right"), 42), (("left",), 30)):
-        _, _, _, problem, solution = solved(talos, 1, stance)
-        assert len(problem.q) == variables == len(solution.x)
-        assert problem.A.shape == (6 + 6 * len(stance), variables)
+@pytest.mark.parametrize(
+    ("stance", "physical", "reduced", "rows"),
+    [(("left", "right"), 42, 24, 24 + 32 + 24), (("left",), 30, 18, 24 + 16 + 12)],
+)
+def test_problem_sizes(talos: Biped, stance, physical, reduced, rows) -> None:
+    # y holds the swing-leg accelerations and the forces; the equalities are eliminated
+    _, _, _, problem, solution = solved(talos, 1, stance)
+    assert len(problem.q) == reduced == len(solution.y)
+    assert len(solution.x) == physical == len(problem.full_offset)
+    assert problem.A is None and problem.G.shape == (rows, reduced)
+    swing = [i for i, name in enumerate(talos.joint_names) if "left" not in name]
+    expected_free = talos.joint_v_indices[swing] if len(stance) == 1 else []
+    np.testing.assert_array_equal(problem.free_indices, expected_free)
 
 
 @pytest.mark.parametrize("solver", ["quadprog", "osqp"])

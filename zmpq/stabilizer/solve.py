@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -32,12 +32,15 @@ class StabilizerSolution:
 
     Attributes:
         found: Whether the backend returned a solution.
-        x: QP variables ``(nv + 3 * corners,)`` (empty if not found).
+        x: Accelerations and corner forces ``(nv + 3 * corners,)`` (empty if
+            not found).
         tau: Joint torques ``(12,)``, in N m, in module order of the velocity
             vector (``v[6:]``); NaN if not found.
         forces: Corner forces ``(corners, 3)``, world axes, in N.
         solve_time: Wall time of the backend call, in s.
         status: ``"solved"``, or why no solution is available.
+        y: The backend's variables (:class:`~zmpq.stabilizer.qp.StabilizerProblem`),
+            a warm start for the next tick (empty if not found).
     """
 
     found: bool
@@ -46,6 +49,7 @@ class StabilizerSolution:
     forces: NDArray
     solve_time: float
     status: str
+    y: NDArray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def accelerations(self) -> NDArray:
@@ -61,7 +65,8 @@ def solve_qp(
     Args:
         problem: A QP from :func:`~zmpq.stabilizer.qp.build_qp`.
         solver: Backend name, one of ``qpsolvers.available_solvers``.
-        initvals: Warm start (OSQP uses it; DAQP and quadprog ignore it).
+        initvals: Warm start in the backend's variables (the ``y`` of the
+            previous solution; OSQP and DAQP use it, quadprog ignores it).
 
     Raises:
         UnknownChoiceError: ``solver`` is not an installed backend.
@@ -76,13 +81,19 @@ def solve_qp(
             **BACKEND_OPTIONS.get(solver, {}),
         )
     except (ValueError, ArithmeticError, qpsolvers.QPError) as err:
-        return _failure(problem, time.perf_counter() - start, f"{solver} error: {err}")
+        return failed_solution(
+            len(problem.corners_in_world), time.perf_counter() - start, f"{solver} error: {err}"
+        )
     elapsed = time.perf_counter() - start
     if not result.found or result.x is None or not np.isfinite(result.x).all():
-        return _failure(problem, elapsed, f"{solver} found no solution")
-    x = np.asarray(result.x)
-    tau = problem.torque_matrix @ x + problem.torque_offset
-    return StabilizerSolution(True, x, tau, x[problem.nv :].reshape(-1, 3), elapsed, "solved")
+        return failed_solution(
+            len(problem.corners_in_world), elapsed, f"{solver} found no solution"
+        )
+    y = np.asarray(result.x)
+    x = problem.full_solution(y)
+    tau = problem.torque_matrix.dot(y) + problem.torque_offset
+    forces = x[problem.nv :].reshape(-1, 3)
+    return StabilizerSolution(True, x, tau, forces, elapsed, "solved", y)
 
 
 def check_solver(solver: str) -> str:
@@ -105,15 +116,15 @@ def _for_backend(problem: StabilizerProblem, solver: str) -> qpsolvers.Problem:
         problem.q,
         sparse.csc_matrix(problem.G),
         problem.h,
-        sparse.csc_matrix(problem.A),
-        problem.b,
+        None,
+        None,
         problem.lb,
         problem.ub,
     )
 
 
-def _failure(problem: StabilizerProblem, elapsed: float, status: str) -> StabilizerSolution:
-    corners = len(problem.corners_in_world)
+def failed_solution(corners: int, elapsed: float, status: str) -> StabilizerSolution:
+    """A solution with ``found=False``: NaN torques, zero forces at ``corners`` corners."""
     return StabilizerSolution(
         False, np.zeros(0), np.full(12, np.nan), np.zeros((corners, 3)), elapsed, status
     )

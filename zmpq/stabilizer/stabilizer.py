@@ -12,7 +12,7 @@ from zmpq.stabilizer.gait_offsets import GaitOffsets
 from zmpq.stabilizer.model_state import ModelState
 from zmpq.stabilizer.qp import StabilizerProblem, build_qp
 from zmpq.stabilizer.settings import StabilizerSettings
-from zmpq.stabilizer.solve import StabilizerSolution, check_solver, solve_qp
+from zmpq.stabilizer.solve import StabilizerSolution, check_solver, failed_solution, solve_qp
 from zmpq.stabilizer.tasks.com_task import CoMTask
 from zmpq.stabilizer.tasks.force_regularization_task import ForceRegularizationTask
 from zmpq.stabilizer.tasks.posture_task import PostureTask
@@ -31,7 +31,8 @@ class Stabilizer:
     builds the QP of :mod:`zmpq.stabilizer.qp` and solves it with the backend
     of the settings.
 
-    Fallback policy: when the QP is infeasible or the backend fails, the
+    Fallback policy: when the QP is infeasible, the backend fails, or a
+    stance leg is singular (its accelerations cannot be eliminated), the
     stabilizer never raises; it returns the torques of the last solved tick
     (zero torques if no tick was solved yet) with
     ``found=False`` and a status starting with ``"fallback"``, and counts the
@@ -56,7 +57,7 @@ class Stabilizer:
         self.tasks = default_tasks(biped, self.settings)
         self.failures = 0
         self.last_problem: StabilizerProblem | None = None
-        self._previous_x: NDArray | None = None
+        self._previous_y: NDArray | None = None
         self._previous_tau = np.zeros(12)
 
     def step(
@@ -72,17 +73,24 @@ class Stabilizer:
             stance: Soles in contact (sensed), e.g. ``("left", "right")``.
         """
         self.state.update(q, v, stance)
-        problem = build_qp(self.state, self.tasks, plan, tick, self.settings)
+        try:
+            problem = build_qp(self.state, self.tasks, plan, tick, self.settings)
+        except np.linalg.LinAlgError as err:
+            self.last_problem = None
+            return self._fallback(failed_solution(4 * len(stance), 0.0, f"singular stance: {err}"))
         self.last_problem = problem
-        warm = self._previous_x if _same_size(self._previous_x, problem) else None
+        warm = self._previous_y if _same_size(self._previous_y, problem) else None
         solution = solve_qp(problem, self.settings.solver, initvals=warm)
         if not solution.found:
-            self.failures += 1
-            status = f"{FALLBACK_STATUS} ({solution.status})"
-            return replace(solution, tau=self._previous_tau.copy(), status=status)
-        self._previous_x = solution.x
+            return self._fallback(solution)
+        self._previous_y = solution.y
         self._previous_tau = solution.tau
         return solution
+
+    def _fallback(self, solution: StabilizerSolution) -> StabilizerSolution:
+        self.failures += 1
+        status = f"{FALLBACK_STATUS} ({solution.status})"
+        return replace(solution, tau=self._previous_tau.copy(), status=status)
 
     def set_gait_offsets(self, offsets: GaitOffsets) -> None:
         """Offset the posture reference and shift the CoM target by ``offsets``.
@@ -132,5 +140,5 @@ def default_tasks(biped: Biped, settings: StabilizerSettings) -> list[Task]:
     ]
 
 
-def _same_size(x: NDArray | None, problem: StabilizerProblem) -> bool:
-    return x is not None and len(x) == len(problem.q)
+def _same_size(y: NDArray | None, problem: StabilizerProblem) -> bool:
+    return y is not None and len(y) == len(problem.q)

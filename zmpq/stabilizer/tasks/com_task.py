@@ -56,6 +56,7 @@ class CoMTask(Task):
         self.height_stiffness = height_stiffness
         self.height_damping = height_damping
         self.target_offset = np.zeros(3)
+        self._gains: tuple[tuple[float, ...], NDArray, NDArray] = ((), np.zeros(3), np.zeros(3))
 
     def desired_acceleration(self, state: ModelState, plan: WalkPlan, tick: int) -> NDArray:
         """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2.
@@ -64,13 +65,25 @@ class CoMTask(Task):
         :math:`k \\omega` (1/s^2) and :math:`\\omega + k` (1/s) horizontally.
         """
         c_ref = plan.com_position[tick] + self.target_offset
-        omega = math.sqrt(GRAVITY / c_ref[2])  # [1/s]
-        k = self.dcm_gain
-        stiffness = np.array([k * omega, k * omega, self.height_stiffness])  # [1/s^2]
-        damping = np.array([omega + k, omega + k, self.height_damping])  # [1/s]
+        stiffness, damping = self.gains(float(c_ref[2]))
         position_error = state.com_in_world - c_ref  # [m]
         velocity_error = state.com_velocity - plan.com_velocity[tick]  # [m/s]
         return plan.com_acceleration[tick] - stiffness * position_error - damping * velocity_error
+
+    def gains(self, height: float) -> tuple[NDArray, NDArray]:
+        """Stiffness (1/s^2) and damping (1/s) per axis for a CoM at ``height`` (m).
+
+        The pair is kept while the height and the gains stay the same (a walk
+        at constant height evaluates :math:`\\omega` once).
+        """
+        key = (height, self.dcm_gain, self.height_stiffness, self.height_damping)
+        if key != self._gains[0]:
+            omega = math.sqrt(GRAVITY / height)  # [1/s]
+            k = self.dcm_gain
+            stiffness = np.array([k * omega, k * omega, self.height_stiffness])  # [1/s^2]
+            damping = np.array([omega + k, omega + k, self.height_damping])  # [1/s]
+            self._gains = (key, stiffness, damping)
+        return self._gains[1], self._gains[2]
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(J_com, c_ddot* - J_com_dot v)``, see the class docstring."""

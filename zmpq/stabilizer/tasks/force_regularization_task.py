@@ -57,4 +57,4 @@ class ForceRegularizationTask(Task):
         """Add ``w I`` and ``-w f°``: the same sum as the base class, without products."""
         _, target = self.residual(state, plan, tick)
         hessian.flat[:: len(hessian) + 1] += self.weight
-        linear -= self.weight * target
+        linear -= self.weight * target  # the target is cached per stance

@@ -6,7 +6,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from zmpq.biped import Biped
-from zmpq.stabilizer.model_state import ModelState
+from zmpq.stabilizer.model_state import ModelState, compact_index
 from zmpq.stabilizer.tasks.task import Task
 from zmpq.walk_plan import WalkPlan
 
@@ -37,28 +37,15 @@ class PostureTask(Task):
         super().__init__(weight)
         self.stiffness = stiffness
         self.damping = damping
-        self._q_indices = biped.joint_q_indices
-        self._v_indices = biped.joint_v_indices
-        self._posture = biped.reference_configuration()[self._q_indices]
-        self.reference_offset = np.zeros(len(self._q_indices))
-        self._selection = np.zeros((len(self._v_indices), biped.nv))
-        self._selection[np.arange(len(self._v_indices)), self._v_indices] = 1.0
+        self._q_indices = compact_index(list(biped.joint_q_indices))
+        self._v_indices = compact_index(list(biped.joint_v_indices))
+        self._posture = biped.reference_configuration()[biped.joint_q_indices]
+        self.reference_offset = np.zeros(len(biped.joint_q_indices))
+        self._selection = np.zeros((len(biped.joint_v_indices), biped.nv))
+        self._selection[np.arange(len(biped.joint_v_indices)), biped.joint_v_indices] = 1.0
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(S, q_ddot*)`` for the twelve leg joints."""
         error = self._posture + self.reference_offset - state.q[self._q_indices]  # [rad]
         target = self.stiffness * error - self.damping * state.v[self._v_indices]
         return self._selection, target
-
-    def add_cost(
-        self,
-        hessian: NDArray,
-        linear: NDArray,
-        state: ModelState,
-        plan: WalkPlan,
-        tick: int,
-    ) -> None:
-        """Add ``w S^T S`` (a diagonal) and ``-w S^T b``, without products."""
-        _, target = self.residual(state, plan, tick)
-        hessian[self._v_indices, self._v_indices] += self.weight
-        linear[self._v_indices] -= self.weight * target

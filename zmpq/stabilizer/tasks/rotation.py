@@ -3,16 +3,20 @@
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
 
+@lru_cache(maxsize=64)
 def yaw_rotation(yaw: float) -> NDArray:
-    """Rotation about the world vertical by ``yaw`` (rad)."""
+    """Rotation about the world vertical by ``yaw`` (rad); read-only, cached (yaws repeat)."""
     c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    rotation = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    rotation.flags.writeable = False
+    return rotation
 
 
 def rotation_error_in_world(target: NDArray, rotation: NDArray) -> NDArray:
@@ -20,4 +24,4 @@ def rotation_error_in_world(target: NDArray, rotation: NDArray) -> NDArray:
 
     Both rotations map their frame to the world; the error is in world axes.
     """
-    return np.asarray(pin.log3(target @ rotation.T))
+    return np.asarray(pin.log3(target.dot(rotation.T)))

@@ -62,5 +62,5 @@ class Task(ABC):
         if not len(target):
             return
         weighted = self.weight * matrix.T  # [cost / unit^2]
-        hessian += weighted @ matrix
-        linear -= weighted @ target
+        hessian += weighted.dot(matrix)
+        linear -= weighted.dot(target)
