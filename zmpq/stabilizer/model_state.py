@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import lru_cache
+
 import numpy as np
 import pinocchio as pin
+from numba import njit
 from numpy.typing import NDArray
 
 from zmpq.biped import Biped
+from zmpq.description import SIDES
 from zmpq.stabilizer.settings import StabilizerSettings
 
 Index = slice | NDArray
@@ -15,14 +20,6 @@ Index = slice | NDArray
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 CORNER_SIGNS = ((1, 1), (-1, 1), (-1, -1), (1, -1))
 """Sole corners as signs of (x, y), counter-clockwise from front-left."""
-NEGATIVE_SKEW = np.array(
-    [
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0],
-        [0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    ]
-)
-"""Linear map ``r @ NEGATIVE_SKEW`` = the row-major entries of :math:`-[r]_\\times`."""
 
 
 class ModelState:
@@ -59,6 +56,9 @@ class ModelState:
         sole_jacobians: ``(6, nv)`` per side.
         sole_drifts: Classical sole acceleration at zero joint acceleration ``(6,)``.
         sole_velocities: Sole spatial velocity ``(6,)`` in m/s and rad/s.
+        soles: The sole quantities stacked in the order of
+            :data:`~zmpq.description.SIDES` (the per-side entries above are
+            views of it).
         corner_jacobians: Stacked linear Jacobians ``(12, nv)`` of the four
             corners of each stance sole (world axes).
         corner_positions: Corner positions ``(4, 3)`` of each stance sole, in m.
@@ -79,35 +79,32 @@ class ModelState:
         self.biped = biped
         self.model = biped.model
         self.data = self.model.createData()
+        self.nv = int(self.model.nv)
+        self.mass = biped.mass
         half_l, half_w = 0.5 * biped.sole_length - cop_inset, 0.5 * biped.sole_width - cop_inset
         self._corner_offsets = np.array(
             [[sx * half_l, sy * half_w, 0.0] for sx, sy in CORNER_SIGNS]
         )  # [m] in the sole frame
-        self._corner_maps: dict[tuple[str, ...], NDArray] = {}
-        self.nv = int(self.model.nv)
         indices = tuple(int(i) for i in biped.joint_v_indices)
         self.leg_velocity_indices = (indices[:6], indices[6:])
         self.joint_q_index = compact_index(list(biped.joint_q_indices))
         self.joint_v_index = compact_index(list(biped.joint_v_indices))
-        self.mass = biped.mass
-        self.stance: tuple[str, ...] = ("left", "right")
-        self.q = biped.reference_configuration()
-        self.v = np.zeros(self.nv)
         self._zero = np.zeros(self.nv)
-        self._lower = np.tril_indices(self.nv, -1)
         self._trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
+        self._sole_frames = [(side, biped.sole_frame_ids[side]) for side in SIDES]
         self.torque_limits = self.model.effortLimit[6:].copy()
         self.joint_lower_limits = self.model.lowerPositionLimit[biped.joint_q_indices].copy()
         self.joint_upper_limits = self.model.upperPositionLimit[biped.joint_q_indices].copy()
+        self.soles = SoleStack.zeros(self.nv)
         self.sole_placements: dict[str, pin.SE3] = {}
-        self.sole_rotations: dict[str, NDArray] = {}
-        self.sole_positions: dict[str, NDArray] = {}
-        self.sole_jacobians: dict[str, NDArray] = {}
-        self.sole_drifts: dict[str, NDArray] = {}
-        self.sole_velocities: dict[str, NDArray] = {}
+        self.sole_rotations = _views(self.soles.rotations)
+        self.sole_positions = _views(self.soles.positions)
+        self.sole_jacobians = _views(self.soles.jacobians)
+        self.sole_drifts = _views(self.soles.drifts)
+        self.sole_velocities = _views(self.soles.velocities)
         self.corner_jacobians: dict[str, NDArray] = {}
         self.corner_positions: dict[str, NDArray] = {}
-        self.update(self.q, self.v, self.stance)
+        self.update(biped.reference_configuration(), np.zeros(self.nv), ("left", "right"))
 
     def update(self, q: NDArray, v: NDArray, stance: tuple[str, ...]) -> None:
         """Evaluate the model at configuration ``q`` and velocity ``v``.
@@ -120,8 +117,7 @@ class ModelState:
         model, data = self.model, self.data
         self.q, self.v, self.stance = q, v, stance
         pin.crba(model, data, q)
-        self.mass_matrix = data.M  # upper triangle only: mirror it
-        self.mass_matrix[self._lower] = self.mass_matrix.T[self._lower]
+        self.mass_matrix = symmetrize(data.M)  # CRBA fills the upper triangle only
         self.nonlinear_effects = pin.nonLinearEffects(model, data, q, v)
         pin.forwardKinematics(model, data, q, v, self._zero)  # accelerations are the drifts
         pin.computeJointJacobians(model, data)
@@ -131,51 +127,117 @@ class ModelState:
         self.com_velocity = data.vcom[0].copy()
         self.com_drift = data.acom[0].copy()
         pin.updateFramePlacements(model, data)
-        for side, frame_id in self.biped.sole_frame_ids.items():
-            placement = data.oMf[frame_id]
-            self.sole_placements[side] = placement
-            self.sole_rotations[side] = placement.rotation
-            self.sole_positions[side] = placement.translation
-            self.sole_jacobians[side] = pin.getFrameJacobian(model, data, frame_id, LWA)
-            self.sole_drifts[side] = pin.getFrameClassicalAcceleration(
-                model, data, frame_id, LWA
-            ).vector
-            self.sole_velocities[side] = pin.getFrameVelocity(model, data, frame_id, LWA).vector
+        self._update_soles()
         self._update_corners(stance)
         self.trunk_rotation = data.oMf[self._trunk_id].rotation
         self.trunk_jacobian = pin.getFrameJacobian(model, data, self._trunk_id, LWA)[3:]
         self.trunk_drift = pin.getFrameAcceleration(model, data, self._trunk_id, LWA).angular
         self.trunk_velocity = pin.getFrameVelocity(model, data, self._trunk_id, LWA).angular
 
+    def _update_soles(self) -> None:
+        model, data, soles = self.model, self.data, self.soles
+        for i, (side, frame_id) in enumerate(self._sole_frames):
+            placement = data.oMf[frame_id]
+            self.sole_placements[side] = placement
+            soles.rotations[i] = placement.rotation
+            soles.positions[i] = placement.translation
+            soles.jacobians[i] = pin.getFrameJacobian(model, data, frame_id, LWA)
+            soles.drifts[i] = pin.getFrameClassicalAcceleration(model, data, frame_id, LWA).vector
+            soles.velocities[i] = pin.getFrameVelocity(model, data, frame_id, LWA).vector
+
     def _update_corners(self, stance: tuple[str, ...]) -> None:
-        r"""Corner positions and Jacobians of the stance soles from the soles' own.
-
-        A corner at :math:`p_k = p_s + r_k` moves with :math:`\dot p_k = \dot
-        p_s + \omega_s \times r_k = [I, -[r_k]_\times] \nu_s`, so its Jacobian
-        is that map times the sole Jacobian.
-        """
-        if stance not in self._corner_maps:
-            self._corner_maps[stance] = _corner_map_template(len(stance))
-        corner_map = self._corner_maps[stance]
-        offsets = np.empty((4 * len(stance), 3))  # r_k [m], world axes
+        sides = _stance_indices(stance)
+        self.contact_jacobian, self.contact_corners = corner_terms(
+            self.soles.rotations[sides],
+            self.soles.positions[sides],
+            self.soles.jacobians[sides],
+            self._corner_offsets,
+        )
         for i, side in enumerate(stance):
-            offsets[4 * i : 4 * i + 4] = self._corner_offsets.dot(self.sole_rotations[side].T)
-        corner_map.reshape(-1, 3, 6)[:, :, 3:] = offsets.dot(NEGATIVE_SKEW).reshape(-1, 3, 3)
-        self.contact_jacobian = np.empty((12 * len(stance), self.nv))
-        self.contact_corners = offsets
-        for i, side in enumerate(stance):
-            rows, corners = slice(12 * i, 12 * i + 12), slice(4 * i, 4 * i + 4)
-            self.contact_jacobian[rows] = corner_map[rows].dot(self.sole_jacobians[side])
-            offsets[corners] += self.sole_positions[side]
-            self.corner_jacobians[side] = self.contact_jacobian[rows]
-            self.corner_positions[side] = offsets[corners]
+            self.corner_jacobians[side] = self.contact_jacobian[12 * i : 12 * i + 12]
+            self.corner_positions[side] = self.contact_corners[4 * i : 4 * i + 4]
 
 
-def _corner_map_template(soles: int) -> NDArray:
-    """Corner maps ``[I, -[r]x]``, ``(12 * soles, 6)``, with the identity blocks filled in."""
-    corner_map = np.zeros((12 * soles, 6))
-    corner_map[:, :3] = np.tile(np.eye(3), (4 * soles, 1))
-    return corner_map
+@dataclass(frozen=True)
+class SoleStack:
+    """Per-sole quantities stacked in the order of :data:`~zmpq.description.SIDES`.
+
+    Attributes:
+        rotations: Sole-to-world rotations ``(2, 3, 3)``.
+        positions: Sole origins in the world ``(2, 3)``, in m.
+        jacobians: ``LOCAL_WORLD_ALIGNED`` Jacobians ``(2, 6, nv)``.
+        drifts: Classical accelerations at zero joint acceleration ``(2, 6)``.
+        velocities: Spatial velocities ``(2, 6)``, in m/s and rad/s.
+    """
+
+    rotations: NDArray
+    positions: NDArray
+    jacobians: NDArray
+    drifts: NDArray
+    velocities: NDArray
+
+    @classmethod
+    def zeros(cls, nv: int) -> SoleStack:
+        """Zero-filled stacks for a model with ``nv`` velocities."""
+        sides = len(SIDES)
+        return cls(
+            np.zeros((sides, 3, 3)),
+            np.zeros((sides, 3)),
+            np.zeros((sides, 6, nv)),
+            np.zeros((sides, 6)),
+            np.zeros((sides, 6)),
+        )
+
+
+@lru_cache(maxsize=8)
+def _stance_indices(stance: tuple[str, ...]) -> NDArray:
+    indices = np.array([SIDES.index(side) for side in stance], dtype=np.int64)
+    indices.flags.writeable = False
+    return indices
+
+
+def _views(stack: NDArray) -> dict[str, NDArray]:
+    return {side: stack[i] for i, side in enumerate(SIDES)}
+
+
+@njit(cache=True)
+def symmetrize(matrix: NDArray) -> NDArray:
+    """Copy the upper triangle of a square ``matrix`` onto its lower one, in place."""
+    for i in range(matrix.shape[0]):
+        for j in range(i):
+            matrix[i, j] = matrix[j, i]
+    return matrix
+
+
+@njit(cache=True)
+def corner_terms(
+    rotations: NDArray, positions: NDArray, jacobians: NDArray, offsets: NDArray
+) -> tuple[NDArray, NDArray]:
+    r"""Corner Jacobians ``(12 s, nv)`` and positions ``(4 s, 3)`` of ``s`` soles.
+
+    A corner at :math:`p_k = p_s + r_k`, :math:`r_k = R_s o_k`, moves with
+    :math:`\dot p_k = \dot p_s + \omega_s \times r_k`, so its linear Jacobian
+    is :math:`J_{s,lin} - [r_k]_\times J_{s,ang}`.
+
+    Args:
+        rotations: Sole-to-world rotations ``(s, 3, 3)``.
+        positions: Sole origins ``(s, 3)``, in m.
+        jacobians: Sole Jacobians ``(s, 6, nv)`` (world axes).
+        offsets: Corner offsets :math:`o_k` in the sole frame ``(4, 3)``, in m.
+    """
+    soles, nv = jacobians.shape[0], jacobians.shape[2]
+    contact_jacobian = np.empty((12 * soles, nv))
+    corners = np.empty((4 * soles, 3))
+    for s in range(soles):
+        linear, angular = jacobians[s, :3], jacobians[s, 3:]
+        for k in range(4):
+            r = rotations[s] @ offsets[k]  # [m] world axes
+            corners[4 * s + k] = positions[s] + r
+            rows = contact_jacobian[12 * s + 3 * k : 12 * s + 3 * k + 3]
+            rows[0] = linear[0] - r[1] * angular[2] + r[2] * angular[1]
+            rows[1] = linear[1] - r[2] * angular[0] + r[0] * angular[2]
+            rows[2] = linear[2] - r[0] * angular[1] + r[1] * angular[0]
+    return contact_jacobian, corners
 
 
 def compact_index(indices: list[int]) -> Index:

@@ -48,8 +48,12 @@ f_{min}` (bounds). Since every corner lies in its sole (inset by
 lies in the support polygon by construction.
 
 Cost: the sum of the tasks' :math:`\tfrac{w}{2}\lVert A x_B - b\rVert^2`,
-assembled on :math:`x` and carried to :math:`y` through :math:`S`, plus a
-tiny Tikhonov term on :math:`y` that keeps the Hessian positive definite.
+carried to :math:`y` through :math:`S`, plus a tiny Tikhonov term on
+:math:`y` that keeps the Hessian positive definite.
+
+This module gathers the inputs (model quantities, task rows, the cached
+layout of the stance); the arithmetic runs compiled in
+:mod:`zmpq.stabilizer.assembly`.
 """
 
 from __future__ import annotations
@@ -62,10 +66,10 @@ from functools import lru_cache
 import numpy as np
 import qpsolvers
 from numpy.typing import NDArray
-from scipy.linalg import lapack
 
 from zmpq.description import SIDES
-from zmpq.stabilizer.model_state import Index, ModelState, compact_index
+from zmpq.stabilizer import assembly
+from zmpq.stabilizer.model_state import ModelState
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.tasks.task import Task
 from zmpq.walk_plan import WalkPlan
@@ -100,20 +104,20 @@ class StabilizerProblem(qpsolvers.Problem):
 
     def __init__(
         self,
-        cost: tuple[NDArray, NDArray],
-        inequalities: tuple[NDArray, NDArray],
-        bounds: tuple[NDArray, NDArray],
-        full: tuple[NDArray, NDArray],
-        contact: tuple[NDArray, NDArray],
+        arrays: tuple[NDArray, ...],
+        full: NDArray,
         torque: tuple[NDArray, NDArray],
+        state: ModelState,
         layout: QpLayout,
     ) -> None:
-        super().__init__(*cost, *inequalities, None, None, *bounds)
+        hessian, linear, matrix, vector, lower, upper = arrays
+        super().__init__(hessian, linear, matrix, vector, None, None, lower, upper)
         self.nv = layout.nv
         self.stance = layout.stance
-        self.free_indices = np.arange(layout.nv)[layout.free]
-        self.full_matrix, self.full_offset = full
-        self.contact_jacobian_transpose, self.corners_in_world = contact
+        self.free_indices = layout.free
+        self.full_matrix, self.full_offset = full[:, :-1], full[:, -1]
+        self.contact_jacobian_transpose = state.contact_jacobian.T
+        self.corners_in_world = state.contact_corners
         self.torque_matrix, self.torque_offset = torque
 
     def full_solution(self, y: NDArray) -> NDArray:
@@ -149,19 +153,97 @@ def build_qp(
         state.biped.friction,
         settings.min_normal_force,
     )
-    contact = contact_terms(state)
-    full = _eliminate(state, contact[0], layout, settings)
-    torque = _torque_map(state, contact[0], full, layout)
-    limits = joint_acceleration_bounds(state, settings)
-    return StabilizerProblem(
-        cost=_cost(state, tasks, plan, tick, full, layout),
-        inequalities=_inequalities(state, limits, torque, full, layout),
-        bounds=_bounds(limits, layout),
-        full=(full[:, :-1], full[:, -1]),
-        contact=contact,
-        torque=torque,
-        layout=layout,
+    soles = state.soles
+    full = assembly.eliminate(
+        (state.mass_matrix, state.nonlinear_effects, state.contact_jacobian),
+        (soles.rotations, soles.positions, soles.jacobians, soles.drifts, soles.velocities),
+        layout.stance_indices,
+        (settings.contact_stiffness, settings.contact_damping),
+        (layout.dependent, layout.free, layout.full_matrix),
     )
+    motion, force = task_rows(state, tasks, plan, tick)
+    cost = assembly.project_cost(full, motion, force, layout.n_free, REGULARIZATION)
+    torque = assembly.torque_map(
+        state.mass_matrix, state.nonlinear_effects, state.contact_jacobian, full, layout.n_free
+    )
+    limits = assembly.joint_acceleration_bounds(
+        state.q[state.joint_q_index],
+        state.v[state.joint_v_index],
+        state.joint_lower_limits,
+        state.joint_upper_limits,
+        settings.joint_limit_horizon,
+        settings.max_joint_acceleration,
+    )
+    inequalities = assembly.constraints(
+        *torque,
+        state.torque_limits,
+        full,
+        limits,
+        (layout.free_joints, layout.dependent_joints, layout.dependent_joint_rows),
+        (layout.inequalities, layout.lower, layout.upper),
+    )
+    return StabilizerProblem((*cost, *inequalities), full, torque, state, layout)
+
+
+def stance_sole_acceleration(state: ModelState, side: str, settings: StabilizerSettings) -> NDArray:
+    r"""Stabilising acceleration :math:`a_s^* = -K_d \nu_s - K_p e_s` of a stance sole.
+
+    The error :math:`e_s` holds the sole height above the ground ``z = 0`` (m)
+    and its tilt :math:`e_z \times n` (rad for small angles, :math:`n` the sole
+    normal); the horizontal position and the yaw where the foot landed are
+    kept, not corrected.
+    """
+    return assembly.sole_acceleration(
+        state.sole_velocities[side],
+        state.sole_positions[side][2],
+        state.sole_rotations[side],
+        settings.contact_stiffness,
+        settings.contact_damping,
+    )
+
+
+def task_rows(
+    state: ModelState, tasks: Sequence[Task], plan: WalkPlan, tick: int
+) -> tuple[TaskRows, TaskRows]:
+    r"""The tasks' rows stacked per block, with the scale :math:`\sqrt w` of each row.
+
+    The first stack acts on the accelerations, the second on the forces
+    (empty without contact).
+    """
+    forces = 12 * len(state.stance)
+    motion = [
+        (*task.residual(state, plan, tick), task.weight)
+        for task in tasks
+        if task.block == "acceleration"
+    ]
+    force = [
+        (*task.residual(state, plan, tick), task.weight)
+        for task in tasks
+        if task.block == "force" and forces
+    ]
+    return _stack(motion, state.nv), _stack(force, forces)
+
+
+TaskRows = tuple[NDArray, NDArray, NDArray]
+"""Stacked task matrices ``(k, columns)``, targets ``(k,)`` and row scales ``(k,)``."""
+
+
+def _stack(residuals: list[tuple[NDArray, NDArray, float]], columns: int) -> TaskRows:
+    if not residuals:
+        return np.zeros((0, columns)), np.zeros(0), np.zeros(0)
+    matrices, targets, weights = zip(*residuals, strict=True)
+    scales = _row_scales(
+        tuple((weight, len(target)) for weight, target in zip(weights, targets, strict=True))
+    )
+    return np.concatenate(matrices), np.concatenate(targets), scales
+
+
+@lru_cache(maxsize=64)
+def _row_scales(rows: tuple[tuple[float, int], ...]) -> NDArray:
+    r""":math:`\sqrt w` repeated over each task's rows (cached: weights and sizes repeat)."""
+    scales = np.concatenate([np.full(count, math.sqrt(weight)) for weight, count in rows])
+    scales.flags.writeable = False
+    return scales
 
 
 @dataclass(frozen=True)
@@ -171,15 +253,14 @@ class QpLayout:
     Attributes:
         nv: Number of generalized accelerations.
         stance: Sides in contact.
+        stance_indices: Their positions in ``SIDES``.
         dependent: Velocity indices of :math:`\\ddot q_D` (base, stance legs).
         free: Velocity indices of :math:`\\ddot q_F` (swing legs).
         free_joints: Module-order positions of the free joints.
         dependent_joints: Module-order positions of the stance-leg joints.
         dependent_joint_rows: Velocity indices of the stance-leg joints.
-        dependent_joint_count: Their number, six per stance sole.
         variables: Number of QP variables, ``len(y)``.
         n_free: Number of free joint accelerations at the start of ``y``.
-        forces: Number of force variables at the end of ``y``, three per corner.
         full_matrix: :math:`[S \\mid x_0]` with its constant rows (free joints,
             forces) filled in.
         inequalities: ``G`` with the friction rows filled in.
@@ -189,15 +270,14 @@ class QpLayout:
 
     nv: int
     stance: tuple[str, ...]
-    dependent: Index
-    free: Index
-    free_joints: Index
-    dependent_joints: Index
-    dependent_joint_rows: Index
-    dependent_joint_count: int
+    stance_indices: NDArray
+    dependent: NDArray
+    free: NDArray
+    free_joints: NDArray
+    dependent_joints: NDArray
+    dependent_joint_rows: NDArray
     variables: int
     n_free: int
-    forces: int
     full_matrix: NDArray
     inequalities: NDArray
     lower: NDArray
@@ -235,155 +315,21 @@ def qp_layout(
     friction[np.arange(corners), :, np.arange(corners)] = _pyramid(mu)
     lower, upper = np.full(n, -UNBOUNDED), np.full(n, UNBOUNDED)
     lower[n_free + 2 :: 3] = min_normal_force
-    layout = QpLayout(
-        nv=nv,
-        stance=stance,
-        dependent=compact_index(dependent),
-        free=compact_index(free),
-        free_joints=compact_index([joints.index(i) for i in free]),
-        dependent_joints=compact_index([joints.index(i) for i in dependent[6:]]),
-        dependent_joint_rows=compact_index(dependent[6:]),
-        dependent_joint_count=len(dependent) - 6,
-        variables=n,
-        n_free=n_free,
-        forces=3 * corners,
-        full_matrix=full_matrix,
-        inequalities=inequalities,
-        lower=lower,
-        upper=upper,
-    )
-    for array in (full_matrix, inequalities, lower, upper):
+    indices = {
+        "stance_indices": [SIDES.index(side) for side in stance],
+        "dependent": dependent,
+        "free": free,
+        "free_joints": [joints.index(i) for i in free],
+        "dependent_joints": [joints.index(i) for i in dependent[6:]],
+        "dependent_joint_rows": dependent[6:],
+    }
+    arrays: dict[str, NDArray] = {
+        name: np.array(values, dtype=np.int64) for name, values in indices.items()
+    }
+    arrays.update(full_matrix=full_matrix, inequalities=inequalities, lower=lower, upper=upper)
+    for array in arrays.values():
         array.flags.writeable = False
-    return layout
-
-
-def contact_terms(state: ModelState) -> tuple[NDArray, NDArray]:
-    r"""Contact Jacobian transpose :math:`J_c^\top` ``(nv, 12 s)`` and corners ``(4 s, 3)``.
-
-    Column block :math:`k` of :math:`J_c^\top` is the transposed linear
-    Jacobian of corner :math:`k` (world axes), so :math:`J_c^\top f` is the
-    generalized force of the corner forces.
-    """
-    return state.contact_jacobian.T, state.contact_corners
-
-
-def _eliminate(
-    state: ModelState, jacobian_t: NDArray, layout: QpLayout, settings: StabilizerSettings
-) -> NDArray:
-    r"""The map :math:`[S \mid x_0]` with :math:`x = S y + x_0` satisfying every equality."""
-    nv, n_free, n = state.nv, layout.n_free, layout.variables
-    rows = 6 + 6 * len(state.stance)
-    equalities = np.empty((rows, nv))  # E over all accelerations
-    right = np.zeros((rows, n + 1))  # [-E_F, -E_f, e]
-    equalities[:6] = state.mass_matrix[:6]
-    right[:6, n_free:n] = jacobian_t[:6]
-    right[:6, n] = -state.nonlinear_effects[:6]
-    for i, side in enumerate(state.stance):
-        equalities[6 + 6 * i : 12 + 6 * i] = state.sole_jacobians[side]
-        right[6 + 6 * i : 12 + 6 * i, n] = (
-            stance_sole_acceleration(state, side, settings) - state.sole_drifts[side]
-        )
-    if n_free:
-        right[:, :n_free] = -equalities[:, layout.free]
-        equalities = equalities[:, layout.dependent]
-    _, _, solved, info = lapack.dgesv(equalities, right)
-    if info:
-        raise np.linalg.LinAlgError(f"dependent accelerations undetermined (dgesv info {info})")
-    full = layout.full_matrix.copy()
-    full[layout.dependent] = solved
-    return full
-
-
-def _cost(
-    state: ModelState,
-    tasks: Sequence[Task],
-    plan: WalkPlan,
-    tick: int,
-    full: NDArray,
-    layout: QpLayout,
-) -> tuple[NDArray, NDArray]:
-    r"""The tasks' costs carried to :math:`y`.
-
-    The rows of the acceleration tasks, scaled by :math:`\sqrt w`, are
-    stacked into :math:`(A, b)`; with :math:`X = A S` and :math:`r = A x_0 - b`,
-
-    .. math:: P_y = X^\top X + \epsilon I, \qquad p_y = X^\top r .
-
-    Force tasks act on the last entries of :math:`y`, the forces themselves.
-    """
-    nv, n, n_free = state.nv, layout.variables, layout.n_free
-    residuals = [
-        (math.sqrt(task.weight), *task.residual(state, plan, tick))
-        for task in tasks
-        if task.block == "acceleration"
-    ]
-    stacked = np.empty((sum(len(target) for _, _, target in residuals), nv))
-    targets = np.empty(len(stacked))
-    row = 0
-    for scale, matrix, target in residuals:
-        rows = slice(row, row + len(target))
-        np.multiply(matrix, scale, out=stacked[rows])
-        np.multiply(target, scale, out=targets[rows])
-        row = rows.stop
-    projected = stacked.dot(full[:nv])  # [X | A x0]
-    projected[:, n] -= targets
-    hessian = projected[:, :n].T.dot(projected[:, :n])
-    linear = projected[:, :n].T.dot(projected[:, n])
-    for task in tasks:
-        if task.block == "force" and layout.forces:
-            task.add_cost(hessian[n_free:, n_free:], linear[n_free:], state, plan, tick)
-    hessian.flat[:: n + 1] += REGULARIZATION
-    return hessian, linear
-
-
-def stance_sole_acceleration(state: ModelState, side: str, settings: StabilizerSettings) -> NDArray:
-    r"""Stabilising acceleration :math:`a_s^* = -K_d \nu_s - K_p e_s` of a stance sole.
-
-    The error :math:`e_s` holds the sole height above the ground ``z = 0`` (m)
-    and its tilt :math:`e_z \times n` (rad for small angles, :math:`n` the sole
-    normal); the horizontal position and the yaw where the foot landed are
-    kept, not corrected.
-    """
-    rotation, stiffness = state.sole_rotations[side], settings.contact_stiffness
-    acceleration = -settings.contact_damping * state.sole_velocities[side]
-    acceleration[2] -= stiffness * state.sole_positions[side][2]  # height [m]
-    acceleration[3] += stiffness * rotation[1, 2]  # tilt: e_z x n = (-n_y, n_x, 0)
-    acceleration[4] -= stiffness * rotation[0, 2]
-    return acceleration
-
-
-def _torque_map(
-    state: ModelState, jacobian_t: NDArray, full: NDArray, layout: QpLayout
-) -> tuple[NDArray, NDArray]:
-    r"""Actuated rows :math:`\tau = M_a \ddot q + h_a - (J_c^\top)_a f` as :math:`T y + t`."""
-    torque = state.mass_matrix[6:].dot(full[: state.nv])  # [T | t - h_a] before the forces
-    torque[:, layout.n_free : layout.variables] -= jacobian_t[6:]
-    return torque[:, :-1], torque[:, -1] + state.nonlinear_effects[6:]
-
-
-def _inequalities(
-    state: ModelState,
-    limits: tuple[NDArray, NDArray],
-    torque_map: tuple[NDArray, NDArray],
-    full: NDArray,
-    layout: QpLayout,
-) -> tuple[NDArray, NDArray]:
-    """Torque rows, the layout's friction rows, dependent-joint acceleration rows."""
-    torque, bias = torque_map
-    limit = state.torque_limits
-    matrix = layout.inequalities.copy()
-    vector = np.zeros(len(matrix))
-    matrix[:12], matrix[12:24] = torque, -torque
-    vector[:12], vector[12:24] = limit - bias, limit + bias
-    rows = layout.dependent_joint_count
-    if rows:
-        low, high = limits
-        joints = layout.dependent_joints
-        dependent = full[layout.dependent_joint_rows, :-1]
-        offset = full[layout.dependent_joint_rows, -1]
-        matrix[-2 * rows : -rows], matrix[-rows:] = dependent, -dependent
-        vector[-2 * rows : -rows], vector[-rows:] = high[joints] - offset, offset - low[joints]
-    return matrix, vector
+    return QpLayout(nv=nv, stance=stance, variables=n, n_free=n_free, **arrays)
 
 
 def _pyramid(mu: float) -> NDArray:
@@ -397,30 +343,3 @@ def _pyramid(mu: float) -> NDArray:
             [0.0, -1.0, -slope],
         ]
     )
-
-
-def joint_acceleration_bounds(
-    state: ModelState, settings: StabilizerSettings
-) -> tuple[NDArray, NDArray]:
-    r"""Least and largest joint accelerations ``(12,)``, module order, in rad/s^2.
-
-    The joints must not cross their URDF limits over the horizon :math:`T`
-    when they coast: :math:`q + \dot q T + \ddot q T^2 / 2 \in [q_{min},
-    q_{max}]`, and :math:`|\ddot q| \le` ``max_joint_acceleration``.
-    """
-    horizon = settings.joint_limit_horizon  # [s]
-    coast = state.q[state.joint_q_index] + state.v[state.joint_v_index] * horizon  # [rad]
-    scale = 2.0 / horizon**2  # [1/s^2]
-    cap = settings.max_joint_acceleration
-    low = np.maximum(np.minimum(scale * (state.joint_lower_limits - coast), cap), -cap)
-    high = np.maximum(np.minimum(scale * (state.joint_upper_limits - coast), cap), -cap)
-    return np.minimum(low, high), np.maximum(low, high)
-
-
-def _bounds(limits: tuple[NDArray, NDArray], layout: QpLayout) -> tuple[NDArray, NDArray]:
-    lower, upper = layout.lower.copy(), layout.upper.copy()
-    n_free = layout.n_free
-    if n_free:
-        low, high = limits
-        lower[:n_free], upper[:n_free] = low[layout.free_joints], high[layout.free_joints]
-    return lower, upper

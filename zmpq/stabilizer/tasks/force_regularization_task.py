@@ -45,16 +45,3 @@ class ForceRegularizationTask(Task):
                 target[:, 2] = state.mass * GRAVITY / corners
             self._cache[corners] = (np.eye(3 * corners), target.ravel())
         return self._cache[corners]
-
-    def add_cost(
-        self,
-        hessian: NDArray,
-        linear: NDArray,
-        state: ModelState,
-        plan: WalkPlan,
-        tick: int,
-    ) -> None:
-        """Add ``w I`` and ``-w f°``: the same sum as the base class, without products."""
-        _, target = self.residual(state, plan, tick)
-        hessian.flat[:: len(hessian) + 1] += self.weight
-        linear -= self.weight * target  # the target is cached per stance

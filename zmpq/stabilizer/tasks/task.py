@@ -44,23 +44,3 @@ class Task(ABC):
             ``(A, b)`` with ``A`` of shape ``(k, n_block)`` and ``b`` ``(k,)``;
             ``k`` may be 0 when the task is idle (no swing foot).
         """
-
-    def add_cost(
-        self,
-        hessian: NDArray,
-        linear: NDArray,
-        state: ModelState,
-        plan: WalkPlan,
-        tick: int,
-    ) -> None:
-        r"""Add :math:`w A^\top A` to ``hessian`` and :math:`-w A^\top b` to ``linear``.
-
-        Both are the views of the QP Hessian and linear term on :attr:`block`;
-        subclasses with a diagonal :math:`A` override this with a cheaper sum.
-        """
-        matrix, target = self.residual(state, plan, tick)
-        if not len(target):
-            return
-        weighted = self.weight * matrix.T  # [cost / unit^2]
-        hessian += weighted.dot(matrix)
-        linear -= weighted.dot(target)

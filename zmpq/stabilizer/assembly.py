@@ -1,0 +1,209 @@
+r"""Compiled assembly of the stabilizer QP: the arithmetic of :mod:`zmpq.stabilizer.qp`.
+
+A control tick needs about a hundred small matrix operations after the model
+update. Run one by one from Python, each costs a microsecond of interpreter
+and NumPy dispatch, which alone would exceed the 150 us budget of a 1 kHz
+tick; compiled together with Numba (``cache=True``: compiled once per
+machine, then loaded) they take a few microseconds. Every function here is
+plain array arithmetic on arguments prepared by :func:`~zmpq.stabilizer.qp.build_qp`,
+which documents the formulation; the functions are also callable from Python.
+
+Arrays use the layout of :class:`~zmpq.stabilizer.qp.QpLayout`: ``y`` holds
+the ``n_free`` swing-leg accelerations then the corner forces, and the map to
+the physical variables is stored augmented as :math:`[S \mid x_0]`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+
+@njit(cache=True)
+def sole_acceleration(
+    velocity: NDArray, height: float, rotation: NDArray, stiffness: float, damping: float
+) -> NDArray:
+    r"""Stabilising acceleration :math:`a^* = -K_d \nu - K_p e` of a stance sole ``(6,)``.
+
+    Args:
+        velocity: Sole spatial velocity ``(6,)`` (world axes), in m/s and rad/s.
+        height: Sole height above the ground, in m.
+        rotation: Sole-to-world rotation ``(3, 3)``.
+        stiffness: :math:`K_p`, in 1/s^2.
+        damping: :math:`K_d`, in 1/s.
+
+    The error :math:`e` holds the height and the tilt :math:`e_z \times n =
+    (-n_y, n_x, 0)` of the sole normal :math:`n`.
+    """
+    acceleration = -damping * velocity
+    acceleration[2] -= stiffness * height
+    acceleration[3] += stiffness * rotation[1, 2]
+    acceleration[4] -= stiffness * rotation[0, 2]
+    return acceleration
+
+
+@njit(cache=True)
+def eliminate(
+    dynamics: tuple[NDArray, NDArray, NDArray],
+    soles: tuple[NDArray, NDArray, NDArray, NDArray, NDArray],
+    stance: NDArray,
+    gains: tuple[float, float],
+    layout: tuple[NDArray, NDArray, NDArray],
+) -> NDArray:
+    r"""The augmented map :math:`[S \mid x_0]` that satisfies every equality.
+
+    Args:
+        dynamics: Symmetric :math:`M` ``(nv, nv)``, :math:`h` ``(nv,)``, and
+            the stacked corner Jacobians ``(3 * corners, nv)``.
+        soles: Rotations, positions, Jacobians, drifts and velocities of both
+            soles (:class:`~zmpq.stabilizer.model_state.SoleStack`).
+        stance: Positions of the stance soles in those stacks.
+        gains: Stance-sole stiffness (1/s^2) and damping (1/s).
+        layout: Velocity indices of the dependent accelerations ``(6 + 6 s,)``,
+            of the free ones, and ``[S | x0]`` with its constant rows filled in.
+
+    Raises:
+        numpy.linalg.LinAlgError: The dependent block is singular.
+    """
+    mass_matrix, nonlinear_effects, contact_jacobian = dynamics
+    rotations, positions, jacobians, drifts, velocities = soles
+    dependent, free, template = layout
+    nv, n_stance, n_free = mass_matrix.shape[0], stance.shape[0], free.shape[0]
+    n = template.shape[1] - 1
+    rows = 6 + 6 * n_stance
+    equalities = np.empty((rows, nv))  # E over all accelerations
+    right = np.zeros((rows, n + 1))  # [-E_F, -E_f, e]
+    equalities[:6] = mass_matrix[:6]
+    right[:6, n_free:n] = contact_jacobian[:, :6].T
+    right[:6, n] = -nonlinear_effects[:6]
+    for i in range(n_stance):
+        side = stance[i]
+        equalities[6 + 6 * i : 12 + 6 * i] = jacobians[side]
+        target = sole_acceleration(
+            velocities[side], positions[side, 2], rotations[side], gains[0], gains[1]
+        )
+        right[6 + 6 * i : 12 + 6 * i, n] = target - drifts[side]
+    for j in range(n_free):
+        right[:, j] = -equalities[:, free[j]]
+    square = np.empty((rows, rows))
+    for j in range(rows):
+        square[:, j] = equalities[:, dependent[j]]
+    solved = np.linalg.solve(square, right)
+    full = template.copy()
+    for j in range(rows):
+        full[dependent[j]] = solved[j]
+    return full
+
+
+@njit(cache=True)
+def project_cost(
+    full: NDArray,
+    motion: tuple[NDArray, NDArray, NDArray],
+    force: tuple[NDArray, NDArray, NDArray],
+    n_free: int,
+    regularization: float,
+) -> tuple[NDArray, NDArray]:
+    r"""Hessian and linear term on ``y`` of the weighted task rows.
+
+    Each block is ``(A, b, s)``: task rows, targets and the scale
+    :math:`\sqrt w` of each row. With the scaled acceleration rows, :math:`X =
+    A S` and :math:`r = A x_0 - b`: :math:`P = X^\top X`, :math:`p = X^\top r`;
+    the force rows act on the forces, the last entries of ``y``;
+    ``regularization`` is added on the diagonal.
+    """
+    rows, targets, scales = motion
+    nv, n = rows.shape[1], full.shape[1] - 1
+    scaled = rows * scales.reshape(-1, 1)
+    projected = scaled @ np.ascontiguousarray(full[:nv])  # [X | A x0]
+    residual = projected[:, n] - targets * scales
+    matrix = np.ascontiguousarray(projected[:, :n])
+    hessian = matrix.T @ matrix
+    linear = matrix.T @ residual
+    rows, targets, scales = force
+    if rows.shape[0]:
+        scaled = rows * scales.reshape(-1, 1)
+        hessian[n_free:, n_free:] += scaled.T @ scaled
+        linear[n_free:] -= scaled.T @ (targets * scales)
+    for i in range(n):
+        hessian[i, i] += regularization
+    return hessian, linear
+
+
+@njit(cache=True)
+def torque_map(
+    mass_matrix: NDArray,
+    nonlinear_effects: NDArray,
+    contact_jacobian: NDArray,
+    full: NDArray,
+    n_free: int,
+) -> tuple[NDArray, NDArray]:
+    r"""Actuated rows :math:`\tau = M_a \ddot q + h_a - (J_c^\top)_a f` as ``(T, t)`` on ``y``."""
+    nv, n = mass_matrix.shape[0], full.shape[1] - 1
+    torque = np.ascontiguousarray(mass_matrix[6:]) @ np.ascontiguousarray(full[:nv])
+    torque[:, n_free:n] -= contact_jacobian[:, 6:].T
+    return torque[:, :n].copy(), torque[:, n] + nonlinear_effects[6:]
+
+
+@njit(cache=True)
+def joint_acceleration_bounds(
+    joint_positions: NDArray,
+    joint_velocities: NDArray,
+    lower_limits: NDArray,
+    upper_limits: NDArray,
+    horizon: float,
+    cap: float,
+) -> tuple[NDArray, NDArray]:
+    r"""Least and largest joint accelerations, in rad/s^2.
+
+    The joints coasting over the horizon :math:`T` (s) stay within their
+    limits, :math:`q + \dot q T + \ddot q T^2 / 2 \in [q_{min}, q_{max}]`, and
+    :math:`|\ddot q| \le` ``cap``.
+    """
+    coast = joint_positions + joint_velocities * horizon  # [rad]
+    scale = 2.0 / horizon**2  # [1/s^2]
+    low = np.minimum(np.maximum(scale * (lower_limits - coast), -cap), cap)
+    high = np.minimum(np.maximum(scale * (upper_limits - coast), -cap), cap)
+    return np.minimum(low, high), np.maximum(low, high)
+
+
+@njit(cache=True)
+def constraints(
+    torque: NDArray,
+    torque_offset: NDArray,
+    torque_limits: NDArray,
+    full: NDArray,
+    acceleration_bounds: tuple[NDArray, NDArray],
+    joints: tuple[NDArray, NDArray, NDArray],
+    layout_arrays: tuple[NDArray, NDArray, NDArray],
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """``G, h, lb, ub`` on ``y``: torque rows, friction rows, stance-leg acceleration rows, bounds.
+
+    Args:
+        torque: ``T`` ``(12, n)``.
+        torque_offset: ``t`` ``(12,)``, in N m.
+        torque_limits: ``(12,)``, in N m.
+        full: ``[S | x0]``.
+        acceleration_bounds: Least and largest joint accelerations ``(12,)`` each.
+        joints: Module-order positions of the free joints, of the stance-leg
+            joints, and the velocity indices of the stance-leg joints.
+        layout_arrays: ``G`` with the friction rows, and the bounds before
+            the joint limits, of the layout.
+    """
+    template, lower_template, upper_template = layout_arrays
+    free_joints, dependent_joints, dependent_rows = joints
+    low, high = acceleration_bounds
+    matrix, vector = template.copy(), np.zeros(template.shape[0])
+    n, rows = full.shape[1] - 1, dependent_joints.shape[0]
+    matrix[:12], matrix[12:24] = torque, -torque
+    vector[:12] = torque_limits - torque_offset
+    vector[12:24] = torque_limits + torque_offset
+    start = matrix.shape[0] - 2 * rows
+    for i in range(rows):
+        row, joint = full[dependent_rows[i]], dependent_joints[i]
+        matrix[start + i], matrix[start + rows + i] = row[:n], -row[:n]
+        vector[start + i], vector[start + rows + i] = high[joint] - row[n], row[n] - low[joint]
+    lower, upper = lower_template.copy(), upper_template.copy()
+    for i in range(free_joints.shape[0]):
+        lower[i], upper[i] = low[free_joints[i]], high[free_joints[i]]
+    return matrix, vector, lower, upper
