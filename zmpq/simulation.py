@@ -91,8 +91,8 @@ def simulate(
         plant = PinocchioPlant(biped, pushes=pushes, payload=payload)
     recorder = _Recorder(biped, len(plan))
     show = sys.stderr.isatty() if progress is None else progress
-    start = time.perf_counter()
     with _collector_paused():
+        start = time.perf_counter()
         for tick in tqdm(range(len(plan)), disable=not show, desc="walk", unit="tick"):
             planned = plan.support_sides(tick)
             plant.set_planned_contacts(planned)
@@ -105,7 +105,7 @@ def simulate(
             recorder.after_step(tick, plant, stance)
             if plant.fall() is not None:
                 break
-    wall = time.perf_counter() - start
+        wall = time.perf_counter() - start  # the loop alone, not the collections around it
     log = recorder.dataframe(plan)
     return SimulationResult(log, _summary(biped, stabilizer, plant, log, wall))
 

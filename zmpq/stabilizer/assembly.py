@@ -207,3 +207,50 @@ def constraints(
     for i in range(free_joints.shape[0]):
         lower[i], upper[i] = low[free_joints[i]], high[free_joints[i]]
     return matrix, vector, lower, upper
+
+
+@njit(cache=True)
+def assemble(
+    dynamics: tuple[NDArray, NDArray, NDArray],
+    soles: tuple[NDArray, NDArray, NDArray, NDArray, NDArray],
+    tasks: tuple[tuple[NDArray, NDArray, NDArray], tuple[NDArray, NDArray, NDArray]],
+    joints: tuple[NDArray, NDArray, NDArray, NDArray, NDArray],
+    layout: tuple[NDArray, ...],
+    scalars: tuple[float, float, float, float, float],
+) -> tuple[NDArray, ...]:
+    """The whole QP of one tick, in one compiled call: the functions above in turn.
+
+    Args:
+        dynamics: :math:`M`, :math:`h` and the stacked corner Jacobians (see :func:`eliminate`).
+        soles: Both soles' stacks (see :func:`eliminate`).
+        tasks: Acceleration and force task rows (see :func:`project_cost`).
+        joints: Leg joint positions, velocities, lower and upper limits (rad)
+            and torque limits (N m), module order.
+        layout: Stance positions in the sole stacks, dependent and free
+            velocity indices, ``[S | x0]`` template, module positions of the
+            free and the stance-leg joints, velocity indices of the
+            stance-leg joints, ``G`` template, lower and upper bound templates.
+        scalars: Stance-sole stiffness (1/s^2) and damping (1/s),
+            joint-limit horizon (s), acceleration cap (rad/s^2), regularization.
+
+    Returns:
+        ``(P, q, G, h, lb, ub, [S | x0], T, t)``.
+    """
+    stance, dependent, free, template = layout[0], layout[1], layout[2], layout[3]
+    full = eliminate(dynamics, soles, stance, (scalars[0], scalars[1]), (dependent, free, template))
+    n_free = free.shape[0]
+    hessian, linear = project_cost(full, tasks[0], tasks[1], n_free, scalars[4])
+    torque, offset = torque_map(dynamics[0], dynamics[1], dynamics[2], full, n_free)
+    limits = joint_acceleration_bounds(
+        joints[0], joints[1], joints[2], joints[3], scalars[2], scalars[3]
+    )
+    matrix, vector, lower, upper = constraints(
+        torque,
+        offset,
+        joints[4],
+        full,
+        limits,
+        (layout[4], layout[5], layout[6]),
+        (layout[7], layout[8], layout[9]),
+    )
+    return hessian, linear, matrix, vector, lower, upper, full, torque, offset

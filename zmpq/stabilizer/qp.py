@@ -61,7 +61,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 import qpsolvers
@@ -154,35 +154,27 @@ def build_qp(
         settings.min_normal_force,
     )
     soles = state.soles
-    full = assembly.eliminate(
+    *arrays, full, torque, offset = assembly.assemble(
         (state.mass_matrix, state.nonlinear_effects, state.contact_jacobian),
         (soles.rotations, soles.positions, soles.jacobians, soles.drifts, soles.velocities),
-        layout.stance_indices,
-        (settings.contact_stiffness, settings.contact_damping),
-        (layout.dependent, layout.free, layout.full_matrix),
+        task_rows(state, tasks, plan, tick),
+        (
+            state.q[state.joint_q_index],
+            state.v[state.joint_v_index],
+            state.joint_lower_limits,
+            state.joint_upper_limits,
+            state.torque_limits,
+        ),
+        layout.compiled,
+        (
+            settings.contact_stiffness,
+            settings.contact_damping,
+            settings.joint_limit_horizon,
+            settings.max_joint_acceleration,
+            REGULARIZATION,
+        ),
     )
-    motion, force = task_rows(state, tasks, plan, tick)
-    cost = assembly.project_cost(full, motion, force, layout.n_free, REGULARIZATION)
-    torque = assembly.torque_map(
-        state.mass_matrix, state.nonlinear_effects, state.contact_jacobian, full, layout.n_free
-    )
-    limits = assembly.joint_acceleration_bounds(
-        state.q[state.joint_q_index],
-        state.v[state.joint_v_index],
-        state.joint_lower_limits,
-        state.joint_upper_limits,
-        settings.joint_limit_horizon,
-        settings.max_joint_acceleration,
-    )
-    inequalities = assembly.constraints(
-        *torque,
-        state.torque_limits,
-        full,
-        limits,
-        (layout.free_joints, layout.dependent_joints, layout.dependent_joint_rows),
-        (layout.inequalities, layout.lower, layout.upper),
-    )
-    return StabilizerProblem((*cost, *inequalities), full, torque, state, layout)
+    return StabilizerProblem(tuple(arrays), full, (torque, offset), state, layout)
 
 
 def stance_sole_acceleration(state: ModelState, side: str, settings: StabilizerSettings) -> NDArray:
@@ -282,6 +274,22 @@ class QpLayout:
     inequalities: NDArray
     lower: NDArray
     upper: NDArray
+
+    @cached_property
+    def compiled(self) -> tuple[NDArray, ...]:
+        """The arrays in the order of :func:`zmpq.stabilizer.assembly.assemble`."""
+        return (
+            self.stance_indices,
+            self.dependent,
+            self.free,
+            self.full_matrix,
+            self.free_joints,
+            self.dependent_joints,
+            self.dependent_joint_rows,
+            self.inequalities,
+            self.lower,
+            self.upper,
+        )
 
 
 @lru_cache(maxsize=32)
