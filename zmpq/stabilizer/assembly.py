@@ -234,7 +234,7 @@ def assemble(
             joint-limit horizon (s), acceleration cap (rad/s^2), regularization.
 
     Returns:
-        ``(P, q, G, h, lb, ub, [S | x0], T, t)``.
+        ``(P, q, G, h, lb, ub, S, x0, T, t)``.
     """
     stance, dependent, free, template = layout[0], layout[1], layout[2], layout[3]
     full = eliminate(dynamics, soles, stance, (scalars[0], scalars[1]), (dependent, free, template))
@@ -253,4 +253,16 @@ def assemble(
         (layout[4], layout[5], layout[6]),
         (layout[7], layout[8], layout[9]),
     )
-    return hessian, linear, matrix, vector, lower, upper, full, torque, offset
+    n = full.shape[1] - 1
+    return (
+        hessian,
+        linear,
+        matrix,
+        vector,
+        lower,
+        upper,
+        full[:, :n].copy(),
+        full[:, n].copy(),
+        torque,
+        offset,
+    )

@@ -105,7 +105,7 @@ class StabilizerProblem(qpsolvers.Problem):
     def __init__(
         self,
         arrays: tuple[NDArray, ...],
-        full: NDArray,
+        full: tuple[NDArray, NDArray],
         torque: tuple[NDArray, NDArray],
         state: ModelState,
         layout: QpLayout,
@@ -115,7 +115,7 @@ class StabilizerProblem(qpsolvers.Problem):
         self.nv = layout.nv
         self.stance = layout.stance
         self.free_indices = layout.free
-        self.full_matrix, self.full_offset = full[:, :-1], full[:, -1]
+        self.full_matrix, self.full_offset = full
         self.contact_jacobian_transpose = state.contact_jacobian.T
         self.corners_in_world = state.contact_corners
         self.torque_matrix, self.torque_offset = torque
@@ -154,7 +154,7 @@ def build_qp(
         settings.min_normal_force,
     )
     soles = state.soles
-    *arrays, full, torque, offset = assembly.assemble(
+    *arrays, full_matrix, full_offset, torque, offset = assembly.assemble(
         (state.mass_matrix, state.nonlinear_effects, state.contact_jacobian),
         (soles.rotations, soles.positions, soles.jacobians, soles.drifts, soles.velocities),
         task_rows(state, tasks, plan, tick),
@@ -174,7 +174,9 @@ def build_qp(
             REGULARIZATION,
         ),
     )
-    return StabilizerProblem(tuple(arrays), full, (torque, offset), state, layout)
+    return StabilizerProblem(
+        tuple(arrays), (full_matrix, full_offset), (torque, offset), state, layout
+    )
 
 
 def stance_sole_acceleration(state: ModelState, side: str, settings: StabilizerSettings) -> NDArray:

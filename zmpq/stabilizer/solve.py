@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -91,7 +92,7 @@ def solve_qp(
             len(problem.corners_in_world), time.perf_counter() - start, f"{solver} error: {err}"
         )
     elapsed = time.perf_counter() - start
-    if not result.found or result.x is None or not np.isfinite(result.x).all():
+    if not result.found or result.x is None or not math.isfinite(result.x.dot(result.x)):
         return failed_solution(
             len(problem.corners_in_world), elapsed, f"{solver} found no solution"
         )
