@@ -60,7 +60,10 @@ def simulate(
     Each tick: the plant is told the planned contacts, the stabilizer reads the
     measured state and the soles in contact and returns torques, the plant
     advances by ``plan.dt``. Python's cyclic garbage collector is paused
-    during the loop (it caused most tick-time outliers).
+    during the loop (it caused most tick-time outliers). The loop records
+    raw quantities only; the support margins are computed from them once it
+    ends, and ``real_time_factor`` is simulated time over the loop's wall
+    time.
 
     Log columns: ``time_s``, ``q_0..q_18``, ``v_0..v_17``, ``com_{x,y,z}_m``
     (controller's model), ``zmp_{planned,commanded,measured}_{x,y}_m``,
@@ -139,7 +142,9 @@ class _Recorder:
         self.com = np.zeros((ticks, 3))
         self.zmp_commanded = np.zeros((ticks, 2))
         self.zmp_measured = np.zeros((ticks, 2))
-        self.margins = np.zeros((ticks, 2))
+        self.margins = np.full((ticks, 2), np.nan)
+        self.polygons: list[SupportPolygon] = []
+        self.polygon_index = np.full(ticks, -1)
         self.extent = np.full((ticks, 4), np.nan)
         self.tau = np.zeros((ticks, 12))
         self.found = np.zeros(ticks, dtype=bool)
@@ -175,9 +180,16 @@ class _Recorder:
         polygon = self._support_polygon(plant, tuple(s for s in stance if s in touching))
         if polygon is not None:
             self.extent[tick] = self._extent
-        for column, zmp in enumerate((self.zmp_commanded[tick], self.zmp_measured[tick])):
-            usable = polygon is not None and math.isfinite(zmp.sum())
-            self.margins[tick, column] = polygon.margin(zmp) if usable else np.nan  # type: ignore[union-attr]
+        self.polygon_index[tick] = len(self.polygons) - 1 if polygon is not None else -1
+
+    def _margins(self) -> None:
+        """Signed margins of both ZMPs to each tick's polygon, after the loop (not real time)."""
+        n = self.ticks
+        for index, polygon in enumerate(self.polygons):
+            ticks = np.flatnonzero(self.polygon_index[:n] == index)
+            for column, zmp in enumerate((self.zmp_commanded, self.zmp_measured)):
+                usable = ticks[np.isfinite(zmp[ticks]).all(axis=1)]
+                self.margins[usable, column] = polygon.margins(zmp[usable])
 
     def _support_polygon(self, plant: Plant, stance: tuple[str, ...]) -> SupportPolygon | None:
         if not stance:
@@ -192,12 +204,14 @@ class _Recorder:
                 self.biped.sole_length,
                 self.biped.sole_width,
             )
+            self.polygons.append(self._polygon)
             vertices = self._polygon.vertices
             self._extent = np.concatenate([vertices.min(axis=0), vertices.max(axis=0)])
         return self._polygon
 
     def dataframe(self, plan: WalkPlan) -> pd.DataFrame:
         n = self.ticks
+        self._margins()
         columns: dict[str, Any] = {"time_s": plan.time[:n]}
         columns.update({f"q_{i}": self.q[:n, i] for i in range(self.q.shape[1])})
         columns.update({f"v_{i}": self.v[:n, i] for i in range(self.v.shape[1])})
