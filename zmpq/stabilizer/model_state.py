@@ -126,10 +126,9 @@ class ModelState:
         self.com_in_world = data.com[0].copy()
         self.com_velocity = data.vcom[0].copy()
         self.com_drift = data.acom[0].copy()
-        pin.updateFramePlacements(model, data)
         self._update_soles()
         self._update_corners(stance)
-        self.trunk_rotation = data.oMf[self._trunk_id].rotation
+        self.trunk_rotation = pin.updateFramePlacement(model, data, self._trunk_id).rotation
         self.trunk_jacobian = pin.getFrameJacobian(model, data, self._trunk_id, LWA)[3:]
         self.trunk_drift = pin.getFrameAcceleration(model, data, self._trunk_id, LWA).angular
         self.trunk_velocity = pin.getFrameVelocity(model, data, self._trunk_id, LWA).angular
@@ -137,7 +136,7 @@ class ModelState:
     def _update_soles(self) -> None:
         model, data, soles = self.model, self.data, self.soles
         for i, (side, frame_id) in enumerate(self._sole_frames):
-            placement = data.oMf[frame_id]
+            placement = pin.updateFramePlacement(model, data, frame_id)
             self.sole_placements[side] = placement
             soles.rotations[i] = placement.rotation
             soles.positions[i] = placement.translation
