@@ -204,32 +204,30 @@ def task_rows(
     The first stack acts on the accelerations, the second on the forces
     (empty without contact).
     """
-    forces = 12 * len(state.stance)
-    motion = [
-        (*task.residual(state, plan, tick), task.weight)
-        for task in tasks
-        if task.block == "acceleration"
-    ]
-    force = [
-        (*task.residual(state, plan, tick), task.weight)
-        for task in tasks
-        if task.block == "force" and forces
-    ]
-    return _stack(motion, state.nv), _stack(force, forces)
+    blocks: tuple[list[NDArray], ...] = ([], [], [], [])  # matrices, targets, per block
+    sizes: tuple[list[tuple[float, int]], list[tuple[float, int]]] = ([], [])
+    for task in tasks:
+        block = 2 * (task.block == "force")
+        matrix, target = task.residual(state, plan, tick)
+        blocks[block].append(matrix)
+        blocks[block + 1].append(target)
+        sizes[block // 2].append((task.weight, len(target)))
+    return (
+        _stack(blocks[0], blocks[1], sizes[0], state.nv),
+        _stack(blocks[2], blocks[3], sizes[1], 12 * len(state.stance)),
+    )
 
 
 TaskRows = tuple[NDArray, NDArray, NDArray]
 """Stacked task matrices ``(k, columns)``, targets ``(k,)`` and row scales ``(k,)``."""
 
 
-def _stack(residuals: list[tuple[NDArray, NDArray, float]], columns: int) -> TaskRows:
-    if not residuals:
+def _stack(
+    matrices: list[NDArray], targets: list[NDArray], sizes: list[tuple[float, int]], columns: int
+) -> TaskRows:
+    if not matrices or not columns:
         return np.zeros((0, columns)), np.zeros(0), np.zeros(0)
-    matrices, targets, weights = zip(*residuals, strict=True)
-    scales = _row_scales(
-        tuple((weight, len(target)) for weight, target in zip(weights, targets, strict=True))
-    )
-    return np.concatenate(matrices), np.concatenate(targets), scales
+    return np.concatenate(matrices), np.concatenate(targets), _row_scales(tuple(sizes))
 
 
 @lru_cache(maxsize=64)
