@@ -73,23 +73,32 @@ def eliminate(
     n = template.shape[1] - 1
     rows = 6 + 6 * n_stance
     equalities = np.empty((rows, nv))  # E over all accelerations
-    right = np.zeros((rows, n + 1))  # [-E_F, -E_f, e]
+    base = np.empty((6, n + 1))  # rows 0-5 of [-E_F, -E_f, e]
+    legs = np.zeros((rows, 6 + n_free + 1))  # [I_6; 0], then [0; sole rows of -E_F, e]
     equalities[:6] = mass_matrix[:6]
-    right[:6, n_free:n] = contact_jacobian[:, :6].T
-    right[:6, n] = -nonlinear_effects[:6]
+    base[:, n_free:n] = contact_jacobian[:, :6].T
+    base[:, n] = -nonlinear_effects[:6]
+    for i in range(6):
+        legs[i, i] = 1.0
     for i in range(n_stance):
         side = stance[i]
         equalities[6 + 6 * i : 12 + 6 * i] = jacobians[side]
         target = sole_acceleration(
             velocities[side], positions[side, 2], rotations[side], gains[0], gains[1]
         )
-        right[6 + 6 * i : 12 + 6 * i, n] = target - drifts[side]
+        legs[6 + 6 * i : 12 + 6 * i, 6 + n_free] = target - drifts[side]
     for j in range(n_free):
-        right[:, j] = -equalities[:, free[j]]
+        base[:, j] = -equalities[:6, free[j]]
+        legs[6:, 6 + j] = -equalities[6:, free[j]]
     square = np.empty((rows, rows))
     for j in range(rows):
         square[:, j] = equalities[:, dependent[j]]
-    solved = np.linalg.solve(square, right)
+    # the force columns of the right-hand side are zero below the base rows: solve for
+    # the first six columns of E_D^-1 and the sole rows only, then combine
+    inverse = np.linalg.solve(square, legs)
+    solved = np.ascontiguousarray(inverse[:, :6]) @ base
+    solved[:, :n_free] += inverse[:, 6 : 6 + n_free]
+    solved[:, n] += inverse[:, 6 + n_free]
     full = template.copy()
     for j in range(rows):
         full[dependent[j]] = solved[j]

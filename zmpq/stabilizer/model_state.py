@@ -122,8 +122,7 @@ class ModelState:
         pin.forwardKinematics(model, data, q, v, self._zero)  # accelerations are the drifts
         pin.computeJointJacobians(model, data)
         self.com_jacobian = pin.jacobianCenterOfMass(model, data, False)
-        pin.centerOfMass(model, data, pin.KinematicLevel.ACCELERATION, False)
-        self.com_in_world = data.com[0].copy()
+        self.com_in_world = pin.centerOfMass(model, data, pin.KinematicLevel.ACCELERATION, False)
         self.com_velocity = data.vcom[0].copy()
         self.com_drift = data.acom[0].copy()
         self._update_soles()
