@@ -1,7 +1,7 @@
 """Benchmark: stabilizer tick time per QP backend and the simulation's real-time factor.
 
 A tick is the controller's work in one control period: model update
-(``computeAllTerms`` and frame quantities), QP build and QP solve. A Talos
+(Pinocchio passes and frame quantities), QP build and QP solve. A Talos
 walk is simulated once at 1 kHz with the default backend (its real-time
 factor is simulated time over the closed loop's time, plant and logging
 included); then every backend replays the controller on the logged states.
