@@ -9,7 +9,8 @@ Times are given both as wall time (``perf_counter``) and as the thread's CPU
 time (``thread_time``): on a shared machine the CPU time shows the cost of
 the code, the wall time adds the waits for a core. The cyclic garbage
 collector is paused during the replay, as in ``simulate``. Targets apply to
-the default backend.
+the default backend. Every backend replays the walk ``ROUNDS`` times,
+interleaved with the others.
 """
 
 from __future__ import annotations
@@ -32,6 +33,8 @@ STEPS = 4
 TARGET_MEDIAN_US = 150.0
 TARGET_P99_US = 500.0
 TARGET_RTF = 3.0
+ROUNDS = 2
+"""Replays per backend; the statistics are over the ticks of all rounds."""
 
 
 def replay(
@@ -65,10 +68,9 @@ def main() -> None:
     biped = Biped.load("talos")
     plan = plan_walk(biped, steps=STEPS, step_length=0.2, dt=0.001)
     default = StabilizerSettings().solver
-    cpu_start = time.process_time()
     result = simulate(biped, plan, progress=False)
-    cpu_seconds = time.process_time() - cpu_start
     summary = result.summary
+    cpu_seconds = summary["cpu_time_s"]
     simulated = summary["duration_s"]
     print(f"Talos {STEPS}-step walk, {len(plan)} ticks at 1 kHz, load {os.getloadavg()[0]:.1f}")
     header = (
@@ -78,8 +80,13 @@ def main() -> None:
     )
     print(header)
     print("-" * len(header))
-    for solver in sorted(qpsolvers.available_solvers, key=lambda name: name != default):
-        wall, cpu, backend = replay(biped, plan, result.log, solver)
+    solvers = sorted(qpsolvers.available_solvers, key=lambda name: name != default)
+    samples: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {s: [] for s in solvers}
+    for _ in range(ROUNDS):  # interleaved, so that a slow spell of the machine hits every backend
+        for solver in solvers:
+            samples[solver].append(replay(biped, plan, result.log, solver))
+    for solver in solvers:
+        wall, cpu, backend = (np.concatenate(parts) for parts in zip(*samples[solver], strict=True))
         row = [
             np.median(wall),
             np.percentile(wall, 99),

@@ -77,7 +77,8 @@ def simulate(
     Summary keys: robot, solver, ticks, duration_s, distance_walked_m, fell,
     fall_reason, fall_time_s, min_margin_commanded_m, min_margin_measured_m,
     qp_time_median_s, qp_time_p99_s, tick_time_median_s, tick_time_p99_s,
-    qp_failures, wall_time_s, real_time_factor.
+    qp_failures, wall_time_s, cpu_time_s (process CPU time of the loop),
+    real_time_factor.
 
     Args:
         biped: Robot (its model is the controller's model).
@@ -95,7 +96,7 @@ def simulate(
     recorder = _Recorder(biped, len(plan))
     show = sys.stderr.isatty() if progress is None else progress
     with _collector_paused():
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         for tick in tqdm(range(len(plan)), disable=not show, desc="walk", unit="tick"):
             planned = plan.support_sides(tick)
             plant.set_planned_contacts(planned)
@@ -108,9 +109,10 @@ def simulate(
             recorder.after_step(tick, plant, stance)
             if plant.fall() is not None:
                 break
-        wall = time.perf_counter() - start  # the loop alone, not the collections around it
+        # the loop alone, not the collections around it
+        wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
     log = recorder.dataframe(plan)
-    return SimulationResult(log, _summary(biped, stabilizer, plant, log, wall))
+    return SimulationResult(log, _summary(biped, stabilizer, plant, log, (wall, cpu)))
 
 
 @contextmanager
@@ -258,9 +260,14 @@ def _torque_names(biped: Biped) -> list[str]:
 
 
 def _summary(
-    biped: Biped, stabilizer: Stabilizer, plant: Plant, log: pd.DataFrame, wall: float
+    biped: Biped,
+    stabilizer: Stabilizer,
+    plant: Plant,
+    log: pd.DataFrame,
+    times: tuple[float, float],
 ) -> dict[str, Any]:
     fall = plant.fall()
+    wall, cpu = times
     duration = float(len(log)) * float(log["time_s"].diff().median() if len(log) > 1 else 0.0)
     com = log[["com_x_m", "com_y_m"]].to_numpy()
     qp_times = log["qp_solve_time_s"].to_numpy()
@@ -282,6 +289,7 @@ def _summary(
         "tick_time_p99_s": float(np.percentile(tick_times, 99)),
         "qp_failures": stabilizer.failures,
         "wall_time_s": wall,
+        "cpu_time_s": cpu,
         "real_time_factor": duration / wall if wall > 0 else math.inf,
     }
 
