@@ -117,7 +117,8 @@ class ModelState:
         model, data = self.model, self.data
         self.q, self.v, self.stance = q, v, stance
         pin.crba(model, data, q)
-        self.mass_matrix = symmetrize(data.M)  # CRBA fills the upper triangle only
+        self.mass_matrix = data.M
+        symmetrize(self.mass_matrix)  # CRBA fills the upper triangle only
         self.nonlinear_effects = pin.nonLinearEffects(model, data, q, v)
         pin.forwardKinematics(model, data, q, v, self._zero)  # accelerations are the drifts
         pin.computeJointJacobians(model, data)
@@ -199,12 +200,11 @@ def _views(stack: NDArray) -> dict[str, NDArray]:
 
 
 @njit(cache=True)
-def symmetrize(matrix: NDArray) -> NDArray:
+def symmetrize(matrix: NDArray) -> None:
     """Copy the upper triangle of a square ``matrix`` onto its lower one, in place."""
     for i in range(matrix.shape[0]):
         for j in range(i):
             matrix[i, j] = matrix[j, i]
-    return matrix
 
 
 @njit(cache=True)
