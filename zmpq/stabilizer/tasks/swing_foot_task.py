@@ -49,29 +49,30 @@ class SwingFootTask(Task):
         """Desired spatial acceleration ``(6,)`` of a swing sole (world axes)."""
         foot = plan.foot(side)
         velocity = state.sole_velocities[side]
-        linear = (
+        target = np.empty(6)
+        target[:3] = (
             foot.acceleration[tick]
             + self.stiffness * (foot.position[tick] - state.sole_positions[side])
             + self.damping * (foot.velocity[tick] - velocity[:3])
         )
         if side in plan.support_sides(tick):  # late touchdown: keep descending
-            linear[2] = self.damping * (-self.landing_speed - velocity[2])
+            target[2] = self.damping * (-self.landing_speed - velocity[2])
         rotation_error = rotation_error_in_world(
             yaw_rotation(foot.yaw[tick]), state.sole_rotations[side]
         )
-        angular_velocity_error = -velocity[3:].copy()
-        angular_velocity_error[2] += foot.yaw_rate[tick]
-        angular = self.stiffness * rotation_error + self.damping * angular_velocity_error
-        return np.concatenate([linear, angular])
+        target[3:] = self.stiffness * rotation_error - self.damping * velocity[3:]
+        target[5] += self.damping * foot.yaw_rate[tick]
+        return target
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """Stacked rows of the soles not in ``state.stance`` (none if both)."""
         swing = [side for side in ("left", "right") if side not in state.stance]
         if not swing:
             return np.zeros((0, state.nv)), np.zeros(0)
-        matrices = [state.sole_jacobians[side] for side in swing]
         targets = [
             self.desired_acceleration(state, plan, tick, side) - state.sole_drifts[side]
             for side in swing
         ]
-        return np.vstack(matrices), np.concatenate(targets)
+        if len(swing) == 1:
+            return state.sole_jacobians[swing[0]], targets[0]
+        return np.vstack([state.sole_jacobians[side] for side in swing]), np.concatenate(targets)
