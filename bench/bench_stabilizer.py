@@ -42,8 +42,9 @@ def replay(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Wall and CPU time of ``Stabilizer.step`` and backend time, in us, per logged state."""
     stabilizer = Stabilizer(biped, StabilizerSettings(solver=solver))
-    qs = log[[f"q_{i}" for i in range(biped.nq)]].to_numpy()
-    vs = log[[f"v_{i}" for i in range(biped.nv)]].to_numpy()
+    # rows contiguous, as the plant's state is in the closed loop
+    qs = np.ascontiguousarray(log[[f"q_{i}" for i in range(biped.nq)]].to_numpy())
+    vs = np.ascontiguousarray(log[[f"v_{i}" for i in range(biped.nv)]].to_numpy())
     stances = [tuple(s.split("+")) if s != "none" else () for s in log["stance"]]
     wall, cpu, backend = np.zeros(len(log)), np.zeros(len(log)), np.zeros(len(log))
     gc.collect()
