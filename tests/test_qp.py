@@ -148,3 +148,24 @@ def test_solution_is_frozen(talos: Biped) -> None:
     solution: StabilizerSolution = solved(talos, 0, ("left",))[4]
     with pytest.raises(AttributeError):
         solution.found = False  # type: ignore[misc]
+
+
+@pytest.mark.parametrize("stance", STANCES, ids=["double", "left", "right"])
+def test_every_y_satisfies_the_eliminated_equalities(talos: Biped, stance) -> None:
+    # not only the optimum: any y mapped through x = S y + x0 obeys the dynamics and
+    # the stance-sole accelerations, checked through RNEA and a forward pass
+    q, v, state, problem, _ = solved(talos, 5, stance)
+    rng = np.random.default_rng(11)
+    model, data = talos.model, talos.model.createData()
+    for _ in range(3):
+        x = problem.full_solution(rng.normal(0.0, 50.0, len(problem.q)))
+        a, forces = x[: talos.nv], x[talos.nv :].reshape(-1, 3)
+        fext = corner_forces_as_fext(talos, q, problem.corners_in_world, forces, stance)
+        np.testing.assert_allclose(pin.rnea(model, data, q, v, a, fext)[:6], 0.0, atol=1e-6)
+        pin.forwardKinematics(model, data, q, v, a)
+        for side in stance:
+            acceleration = pin.getFrameClassicalAcceleration(
+                model, data, talos.sole_frame_ids[side], pin.LOCAL_WORLD_ALIGNED
+            ).vector
+            expected = stance_sole_acceleration(state, side, SETTINGS)
+            np.testing.assert_allclose(acceleration, expected, atol=1e-6)

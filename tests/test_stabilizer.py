@@ -63,3 +63,19 @@ def test_osqp_warm_started_keeps_talos_standing_through_a_push(talos: Biped) -> 
     assert not result.summary["fell"]
     assert result.summary["qp_failures"] == 0
     assert result.log["qp_found"].all()
+
+
+def test_a_singular_stance_falls_back_instead_of_raising(talos: Biped, monkeypatch) -> None:
+    stabilizer = Stabilizer(talos)
+    q, v = talos.reference_configuration(), np.zeros(talos.nv)
+    good = stabilizer.step(q, v, standing(talos), 0, ("left", "right"))
+
+    def singular(*args, **kwargs):
+        raise np.linalg.LinAlgError("Singular matrix")
+
+    monkeypatch.setattr("zmpq.stabilizer.stabilizer.build_qp", singular)
+    failed = stabilizer.step(q, v, standing(talos), 1, ("left", "right"))
+    assert not failed.found and stabilizer.failures == 1
+    assert failed.status == f"{FALLBACK_STATUS} (singular stance: Singular matrix)"
+    np.testing.assert_array_equal(failed.tau, good.tau)
+    assert stabilizer.last_problem is None
