@@ -145,11 +145,11 @@ class ModelState:
             soles.velocities[i] = pin.getFrameVelocity(model, data, frame_id, LWA).vector
 
     def _update_corners(self, stance: tuple[str, ...]) -> None:
-        sides = _stance_indices(stance)
         self.contact_jacobian, self.contact_corners = corner_terms(
-            self.soles.rotations[sides],
-            self.soles.positions[sides],
-            self.soles.jacobians[sides],
+            _stance_indices(stance),
+            self.soles.rotations,
+            self.soles.positions,
+            self.soles.jacobians,
             self._corner_offsets,
         )
         for i, side in enumerate(stance):
@@ -209,28 +209,30 @@ def symmetrize(matrix: NDArray) -> None:
 
 @njit(cache=True)
 def corner_terms(
-    rotations: NDArray, positions: NDArray, jacobians: NDArray, offsets: NDArray
+    stance: NDArray, rotations: NDArray, positions: NDArray, jacobians: NDArray, offsets: NDArray
 ) -> tuple[NDArray, NDArray]:
-    r"""Corner Jacobians ``(12 s, nv)`` and positions ``(4 s, 3)`` of ``s`` soles.
+    r"""Corner Jacobians ``(12 s, nv)`` and positions ``(4 s, 3)`` of the ``s`` stance soles.
 
     A corner at :math:`p_k = p_s + r_k`, :math:`r_k = R_s o_k`, moves with
     :math:`\dot p_k = \dot p_s + \omega_s \times r_k`, so its linear Jacobian
     is :math:`J_{s,lin} - [r_k]_\times J_{s,ang}`.
 
     Args:
-        rotations: Sole-to-world rotations ``(s, 3, 3)``.
-        positions: Sole origins ``(s, 3)``, in m.
-        jacobians: Sole Jacobians ``(s, 6, nv)`` (world axes).
+        stance: Positions of the stance soles in the stacks below.
+        rotations: Sole-to-world rotations ``(2, 3, 3)``.
+        positions: Sole origins ``(2, 3)``, in m.
+        jacobians: Sole Jacobians ``(2, 6, nv)`` (world axes).
         offsets: Corner offsets :math:`o_k` in the sole frame ``(4, 3)``, in m.
     """
-    soles, nv = jacobians.shape[0], jacobians.shape[2]
+    soles, nv = stance.shape[0], jacobians.shape[2]
     contact_jacobian = np.empty((12 * soles, nv))
     corners = np.empty((4 * soles, 3))
     for s in range(soles):
-        linear, angular = jacobians[s, :3], jacobians[s, 3:]
+        side = stance[s]
+        linear, angular = jacobians[side, :3], jacobians[side, 3:]
         for k in range(4):
-            r = rotations[s] @ offsets[k]  # [m] world axes
-            corners[4 * s + k] = positions[s] + r
+            r = rotations[side] @ offsets[k]  # [m] world axes
+            corners[4 * s + k] = positions[side] + r
             rows = contact_jacobian[12 * s + 3 * k : 12 * s + 3 * k + 3]
             rows[0] = linear[0] - r[1] * angular[2] + r[2] * angular[1]
             rows[1] = linear[1] - r[2] * angular[0] + r[0] * angular[2]
