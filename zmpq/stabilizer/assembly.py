@@ -66,15 +66,44 @@ def eliminate(
     Raises:
         numpy.linalg.LinAlgError: The dependent block is singular.
     """
+    dependent, free, template = layout
+    square, base, legs = equality_system(dynamics, soles, stance, gains, dependent, free)
+    # the force columns of the right-hand side vanish below the base rows: solve for
+    # the first six columns of E_D^-1 and for the sole rows, then combine
+    inverse = np.linalg.solve(square, legs)
+    solved = np.ascontiguousarray(inverse[:, :6]) @ base
+    n_free, n = free.shape[0], template.shape[1] - 1
+    solved[:, :n_free] += inverse[:, 6 : 6 + n_free]
+    solved[:, n] += inverse[:, 6 + n_free]
+    full = template.copy()
+    for j in range(square.shape[0]):
+        full[dependent[j]] = solved[j]
+    return full
+
+
+@njit(cache=True)
+def equality_system(
+    dynamics: tuple[NDArray, NDArray, NDArray],
+    soles: tuple[NDArray, NDArray, NDArray, NDArray, NDArray],
+    stance: NDArray,
+    gains: tuple[float, float],
+    dependent: NDArray,
+    free: NDArray,
+) -> tuple[NDArray, NDArray, NDArray]:
+    r"""The equalities :math:`E_D \ddot q_D = e - E_F \ddot q_F - E_f f`, for :func:`eliminate`.
+
+    Returns:
+        ``E_D`` (square); the base rows of :math:`[-E_F, -E_f, e]`; and
+        :math:`[I_6; 0]` beside the sole rows of :math:`[-E_F, e]` (zero on
+        the base rows), the right-hand sides of the one LU solve.
+    """
     mass_matrix, nonlinear_effects, contact_jacobian = dynamics
     rotations, positions, jacobians, drifts, velocities = soles
-    dependent, free, template = layout
     nv, n_stance, n_free = mass_matrix.shape[0], stance.shape[0], free.shape[0]
-    n = template.shape[1] - 1
-    rows = 6 + 6 * n_stance
+    n, rows = n_free + contact_jacobian.shape[0], 6 + 6 * stance.shape[0]
     equalities = np.empty((rows, nv))  # E over all accelerations
-    base = np.empty((6, n + 1))  # rows 0-5 of [-E_F, -E_f, e]
-    legs = np.zeros((rows, 6 + n_free + 1))  # [I_6; 0], then [0; sole rows of -E_F, e]
+    base = np.empty((6, n + 1))
+    legs = np.zeros((rows, 6 + n_free + 1))
     equalities[:6] = mass_matrix[:6]
     base[:, n_free:n] = contact_jacobian[:, :6].T
     base[:, n] = -nonlinear_effects[:6]
@@ -93,16 +122,7 @@ def eliminate(
     square = np.empty((rows, rows))
     for j in range(rows):
         square[:, j] = equalities[:, dependent[j]]
-    # the force columns of the right-hand side are zero below the base rows: solve for
-    # the first six columns of E_D^-1 and the sole rows only, then combine
-    inverse = np.linalg.solve(square, legs)
-    solved = np.ascontiguousarray(inverse[:, :6]) @ base
-    solved[:, :n_free] += inverse[:, 6 : 6 + n_free]
-    solved[:, n] += inverse[:, 6 + n_free]
-    full = template.copy()
-    for j in range(rows):
-        full[dependent[j]] = solved[j]
-    return full
+    return square, base, legs
 
 
 @njit(cache=True)
