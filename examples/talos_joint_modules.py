@@ -1,6 +1,6 @@
 """Twelve forgetting Q-learning joint modules re-centre Talos's ZMP after a payload appears.
 
-Talos stands in the analytic plant; from episode 6 on a 10 kg payload sits
+Talos stands in the analytic plant; from episode 9 on a 10 kg payload sits
 5 cm in front of its trunk, unknown to the stabilizer. The modules adjust the
 leg-joint offsets of the gait; the fixed gait is shown for comparison.
 """
@@ -10,15 +10,12 @@ from __future__ import annotations
 from dataclasses import replace
 
 from zmpq.joint_modules.scenarios import Scenario
-from zmpq.joint_modules.settings import TrialSettings
 from zmpq.joint_modules.training import LearningConfig, train
 
 
 def main() -> None:
-    """Train for 16 short episodes and print the ZMP distance to the polygon centre."""
-    config = LearningConfig(
-        "talos", Scenario("payload-shift", change_episode=6), episodes=16, trial=TrialSettings(4.0)
-    )
+    """Train for 20 episodes and print the ZMP distance to the polygon centre."""
+    config = LearningConfig("talos", Scenario("payload-shift", change_episode=8), episodes=20)
     fixed = train(replace(config, method="fixed"), seed=0).episodes
     learned = train(config, seed=0).episodes
     print("episode  environment   fixed gait   forgetting modules   (mean ZMP-centre distance)")

@@ -8,7 +8,8 @@ import pandas as pd
 import pytest
 
 from zmpq.biped import Biped
-from zmpq.cli import main
+from zmpq.cli import build_parser, main
+from zmpq.cli.learn import config_from_args
 
 TINY = ["--episodes", "2", "--duration", "2", "--quiet", "--processes", "1"]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -81,6 +82,8 @@ def test_evaluate_writes_the_table_and_the_plot(
         (["--payload", "ten:0,0"], "--payload"),
         (["--method", "random"], "unknown method 'random'"),
         (["--seeds", "0"], "--seeds"),
+        (["--acting", "everyone"], "unknown acting 'everyone'; known: all, one, one-per-axis"),
+        (["--action-deg", "0"], "--action-deg"),
     ],
 )
 def test_bad_arguments_exit_2_with_a_message(
@@ -88,3 +91,17 @@ def test_bad_arguments_exit_2_with_a_message(
 ) -> None:
     assert main(["learn", "--out", str(tmp_path), *TINY, *extra]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_default_config_steps_one_degree_in_turns_and_action_deg_scales_the_grid() -> None:
+    parser = build_parser()
+    default = config_from_args(parser.parse_args(["learn"])).modules
+    assert default.actions_deg == (-1.0, 0.0, 1.0) and default.acting == "one-per-axis"
+    quarter = config_from_args(
+        parser.parse_args(["learn", "--action-deg", "0.25", "--acting", "all"])
+    ).modules
+    assert quarter.actions_deg == (-0.25, 0.0, 0.25) and quarter.offset_step_deg == 0.25
+    assert quarter.acting == "all"
+    assert quarter.offset_edges_deg == pytest.approx(
+        [0.25 * edge for edge in default.offset_edges_deg]
+    )

@@ -19,6 +19,7 @@ from zmpq.joint_modules.scenarios import Scenario
 from zmpq.joint_modules.settings import MissingZmpStateError, ModuleSettings, TrialSettings
 from zmpq.joint_modules.training import LearningConfig, train, train_many
 from zmpq.learning.agent import AgentSettings
+from zmpq.stabilizer.gait_offsets import com_shift_jacobian
 from zmpq.stabilizer.stabilizer import Stabilizer
 from zmpq.walk_plan import WalkPlan
 
@@ -50,34 +51,88 @@ def test_state_bins_the_error_on_the_module_axis() -> None:
     assert states[0] == zero_offset_bin * module.error_bins
 
 
-def test_offsets_move_by_the_action_and_are_clipped() -> None:
-    settings = ModuleSettings(
-        actions_deg=(-1.0, 0.0, 1.0),
-        offset_step_deg=1.0,
-        max_offset_deg=2.0,
-        agent=AgentSettings(epsilon=1.0),  # every action drawn at random
-    )
-    module = JointModule("left_knee", "pitch", settings, seed=0)
+def test_by_default_an_action_moves_the_offset_by_one_degree_clipped_at_two(
+    talos: Biped,
+) -> None:
+    """The issue's default action set {-1, 0, +1} degree, as the stabilizer receives it."""
+    settings = replace(ModuleSettings(), agent=AgentSettings(epsilon=1.0))  # random actions
+    layer = JointModuleLayer(talos, replace(settings, acting="all"), seed=0)
+    knee = talos.module_names.index("left_knee")
     seen = set()
     for _ in range(40):
-        before = module.offset_deg
-        choice = module.act(module.state(0.0))
-        step = settings.actions_deg[choice.action]
-        assert module.offset_deg == min(max(before + step, -2.0), 2.0)
-        seen.add(module.offset_deg)
+        before = layer.gait_offsets().angles[knee]
+        step = math.radians(settings.actions_deg[layer.act([0] * 12)[knee].action])
+        limit = math.radians(2.0)
+        assert layer.gait_offsets().angles[knee] == pytest.approx(
+            min(max(before + step, -limit), limit), abs=1e-15
+        )
+        seen.add(layer.modules[knee].offset_deg)
+    assert ModuleSettings().actions_deg == (-1.0, 0.0, 1.0)
     assert seen == {-2.0, -1.0, 0.0, 1.0, 2.0}
-    assert module.offset == pytest.approx(math.radians(module.offset_deg))
+
+
+def _random_layer(talos: Biped, acting: str) -> JointModuleLayer:
+    settings = ModuleSettings(acting=acting, agent=AgentSettings(epsilon=1.0))
+    return JointModuleLayer(talos, settings, seed=3)
+
+
+def test_in_turns_one_module_per_axis_acts_and_each_once_per_cycle(talos: Biped) -> None:
+    layer = _random_layer(talos, "one-per-axis")
+    axes = [module.zmp_axis for module in layer.modules]
+    pitch = [i for i, axis in enumerate(axes) if axis == "x"]
+    acted = np.zeros(12, dtype=int)
+    for _ in range(len(pitch)):
+        before = layer.offsets_deg()
+        choices = layer.act([0] * 12)
+        acting = [choice is not None for choice in choices]
+        assert sorted(axes[i] for i in np.flatnonzero(acting)) == ["distance", "x", "y"]
+        held = ~np.array(acting)
+        np.testing.assert_array_equal(layer.offsets_deg()[held], before[held])
+        acted += acting
+    assert (acted[pitch] == 1).all()  # six pitch modules, six decisions: each acted once
+
+
+def test_in_turns_a_decision_moves_the_com_by_at_most_one_joint_per_axis(talos: Biped) -> None:
+    """Implied CoM shift per decision: at most one column of each axis group times 1 degree
+    (the sum over the groups of their largest column); all twelve at once exceed it."""
+    columns = np.abs(com_shift_jacobian(talos)[:2]) * math.radians(1.0)
+    axes = np.array([module.zmp_axis for module in _random_layer(talos, "all").modules])
+    bound = sum(columns[:, axes == axis].max(axis=1) for axis in ("x", "y", "distance"))
+    steps = {}
+    for acting in ("one-per-axis", "all"):
+        layer = _random_layer(talos, acting)
+        shifts = [layer.gait_offsets().com_shift_in_world[:2]]
+        for _ in range(30):
+            layer.act([0] * 12)
+            shifts.append(layer.gait_offsets().com_shift_in_world[:2])
+        steps[acting] = np.abs(np.diff(shifts, axis=0)).max(axis=0)
+    assert (steps["one-per-axis"] <= bound + 1e-12).all()
+    assert steps["all"][0] > 2 * bound[0]
+
+
+def test_only_the_modules_that_acted_learn(talos: Biped) -> None:
+    layer = _random_layer(talos, "one")
+    tables = [module.agent.q_table.copy() for module in layer.modules]
+    choices = layer.act([0] * 12)
+    layer.learn([0] * 12, choices, [0.5] * 12, [1] * 12, False)
+    changed = [
+        not np.array_equal(module.agent.q_table, table)
+        for module, table in zip(layer.modules, tables, strict=True)
+    ]
+    assert changed == [choice is not None for choice in choices] and sum(changed) == 1
 
 
 def test_reward_is_exp_of_minus_alpha_times_the_distance(talos: Biped) -> None:
     centre, zmp = np.array([0.0, 0.0]), np.array([0.006, -0.008])
     alpha = 50.0
-    shared = JointModuleLayer(talos, ModuleSettings(reward_alpha=alpha), seed=0)
+    distance = ModuleSettings(reward_alpha=alpha, reward_gap="distance")
+    shared = JointModuleLayer(talos, distance, seed=0)
     assert shared.rewards(zmp, centre, False) == pytest.approx([math.exp(-alpha * 0.01)] * 12)
-    own = JointModuleLayer(talos, ModuleSettings(reward_gap="own-axis"), seed=0)
+    own = JointModuleLayer(talos, ModuleSettings(reward_alpha=alpha), seed=0)  # the default
     rewards = dict(zip(own.names, own.rewards(zmp, centre, False), strict=True))
     assert rewards["left_knee"] == pytest.approx(math.exp(-alpha * 0.006))
     assert rewards["left_ankle_roll"] == pytest.approx(math.exp(-alpha * 0.008))
+    assert rewards["left_hip_yaw"] == pytest.approx(math.exp(-alpha * 0.01))
     assert shared.rewards(zmp, centre, True) == [0.0] * 12
 
 
@@ -95,6 +150,8 @@ def test_bad_module_settings_name_the_value_and_the_choices() -> None:
         ModuleSettings(axes={"pitch": "sideways"})
     with pytest.raises(UnknownChoiceError, match="'sarsa'.*forgetting"):
         ModuleSettings(learner="sarsa")
+    with pytest.raises(UnknownChoiceError, match="'everyone'.*one-per-axis"):
+        ModuleSettings(acting="everyone")
     with pytest.raises(InvalidParameterError, match="actions_deg"):
         ModuleSettings(actions_deg=(-0.3, 0.0, 0.3), offset_step_deg=0.25)
     with pytest.raises(InvalidParameterError, match="zmp_edges"):

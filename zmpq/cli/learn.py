@@ -13,10 +13,16 @@ from zmpq.exceptions import InvalidParameterError
 from zmpq.joint_modules.evaluation import evaluate, format_table, save_evaluation
 from zmpq.joint_modules.plots import plot_runs
 from zmpq.joint_modules.scenarios import SCENARIOS, Scenario
-from zmpq.joint_modules.settings import ModuleSettings, TrialSettings
+from zmpq.joint_modules.settings import (
+    ACTING,
+    DEFAULT_OFFSET_EDGES,
+    ModuleSettings,
+    TrialSettings,
+)
 from zmpq.joint_modules.training import METHODS, LearningConfig, train_many
 from zmpq.joint_modules.workbooks import write_workbooks
 from zmpq.plants.disturbances import Payload
+from zmpq.validation import positive
 
 DEFAULT_EPISODES = 60
 DEFAULT_SEEDS = 4
@@ -51,7 +57,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--action-deg",
         type=float,
         default=None,
-        help="offset increment of an action, degrees (actions -a, 0, +a; default 0.25)",
+        help="offset increment of an action, degrees (actions -a, 0, +a; default 1); "
+        "the offset bins scale with it",
+    )
+    parser.add_argument(
+        "--acting",
+        default=None,
+        help=f"which modules act at a decision, one of {ACTING} (default one-per-axis)",
     )
     parser.add_argument("--processes", type=int, default=min(2, os.cpu_count() or 1))
     parser.add_argument("--evaluate", action="store_true", help="compare fixed/plain/forgetting")
@@ -70,6 +82,20 @@ def parse_payload(text: str) -> Payload:
         raise InvalidParameterError("--payload", text, "MASS:X,Y,Z, e.g. 10:0.05,0,0") from err
 
 
+def with_action_step(modules: ModuleSettings, step_deg: float) -> ModuleSettings:
+    """``modules`` with the actions ``-step, 0, +step`` (degrees) on a grid of
+    ``step``, and the offset bin edges scaled from the default 1-degree grid."""
+    positive("--action-deg", step_deg)
+    scale = step_deg / ModuleSettings().offset_step_deg
+    return replace(
+        modules,
+        actions_deg=(-step_deg, 0.0, step_deg),
+        offset_step_deg=step_deg,
+        max_offset_deg=max(modules.max_offset_deg, step_deg),
+        offset_edges_deg=tuple(scale * edge for edge in DEFAULT_OFFSET_EDGES),
+    )
+
+
 def config_from_args(args: argparse.Namespace) -> LearningConfig:
     """The :class:`LearningConfig` the command line describes."""
     scenario = Scenario.named(args.scenario, args.episodes)
@@ -85,13 +111,9 @@ def config_from_args(args: argparse.Namespace) -> LearningConfig:
     trial = TrialSettings() if args.duration is None else TrialSettings(duration=args.duration)
     modules = ModuleSettings()
     if args.action_deg is not None:
-        step = args.action_deg
-        modules = replace(
-            modules,
-            actions_deg=(-step, 0.0, step),
-            offset_step_deg=step,
-            max_offset_deg=max(modules.max_offset_deg, step),
-        )
+        modules = with_action_step(modules, args.action_deg)
+    if args.acting is not None:
+        modules = replace(modules, acting=args.acting)
     return LearningConfig(
         args.robot,
         replace(scenario, **changes),  # type: ignore[arg-type]

@@ -1,4 +1,17 @@
-"""The gait-adjustment layer: twelve joint modules acting together on the gait offsets."""
+r"""The gait-adjustment layer: twelve joint modules taking turns on the gait offsets.
+
+Independent learners that all step at once move the CoM by the sum of their
+steps: with 1-degree actions the six pitch modules of Talos shift it by up to
+26 mm in one decision, twice what a 10 kg payload does, and the ZMP
+oscillates. By default (``ModuleSettings.acting = "one-per-axis"``) the
+modules are grouped by the ZMP axis they observe (pitch joints: ``x``, roll
+joints: ``y``, yaw joints: ``distance``) and, at decision :math:`k`, module
+:math:`k \bmod n_g` of each group of :math:`n_g` modules acts while the others
+hold their offsets, so one decision moves the CoM by at most one joint's
+share on each axis (6.7 mm per degree for an ankle). The decision counter
+runs on across episodes, so every module gets the same number of turns.
+Only the modules that acted learn from a decision.
+"""
 
 from __future__ import annotations
 
@@ -19,9 +32,10 @@ from zmpq.stabilizer.gait_offsets import GaitOffsets, com_shift_jacobian
 class JointModuleLayer:
     """One :class:`JointModule` per leg joint, in module order, named as in the TOML.
 
-    Every decision step all modules observe, act, and learn from the same
-    reward. The seeds of the twelve agents are drawn from ``seed`` through
-    ``numpy.random.SeedSequence``, so one seed fixes the whole layer.
+    Every decision step all modules observe; the modules whose turn it is
+    (:meth:`acting`) act and learn from the reward. The seeds of the twelve
+    agents are drawn from ``seed`` through ``numpy.random.SeedSequence``, so
+    one seed fixes the whole layer.
 
     Args:
         biped: Robot whose ``module_names`` and joint axes name the modules.
@@ -39,6 +53,8 @@ class JointModuleLayer:
             for name, child in zip(biped.module_names, children, strict=True)
         ]
         self._shift_jacobian = com_shift_jacobian(biped)
+        self._groups = _turn_groups(self.modules, settings.acting)
+        self.decision = 0
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -79,23 +95,35 @@ class JointModuleLayer:
             for m in self.modules
         ]
 
-    def act(self, states: Sequence[int]) -> list[Choice]:
-        """Every module chooses an action and moves its offset."""
-        return [module.act(state) for module, state in zip(self.modules, states, strict=True)]
+    def acting(self) -> list[bool]:
+        """Whether each module (module order) acts at the current decision."""
+        chosen = {group[self.decision % len(group)] for group in self._groups}
+        return [index in chosen for index in range(len(self.modules))]
+
+    def act(self, states: Sequence[int]) -> list[Choice | None]:
+        """The acting modules choose an action and move their offset; ``None``
+        for the modules that hold. Advances the decision counter."""
+        acting = self.acting()
+        self.decision += 1
+        return [
+            module.act(state) if acts else None
+            for module, state, acts in zip(self.modules, states, acting, strict=True)
+        ]
 
     def learn(
         self,
         states: Sequence[int],
-        choices: Sequence[Choice],
+        choices: Sequence[Choice | None],
         rewards: Sequence[float],
         next_states: Sequence[int],
         terminated: bool,
     ) -> None:
-        """Update every module from its reward."""
+        """Update every module that acted from its reward."""
         for module, state, choice, reward, next_state in zip(
             self.modules, states, choices, rewards, next_states, strict=True
         ):
-            module.learn(Transition(state, choice.action, reward, next_state, terminated))
+            if choice is not None:
+                module.learn(Transition(state, choice.action, reward, next_state, terminated))
 
     def end_episode(self) -> None:
         """Close the episode of every module."""
@@ -110,3 +138,15 @@ class JointModuleLayer:
         """The current offsets as the stabilizer's :class:`GaitOffsets`."""
         angles = np.radians(self.offsets_deg())
         return GaitOffsets.from_angles(self.biped, angles, shift_jacobian=self._shift_jacobian)
+
+
+def _turn_groups(modules: Sequence[JointModule], acting: str) -> list[list[int]]:
+    """Indices of the modules that take turns, one group per module acting at once."""
+    if acting == "all":
+        return [[index] for index in range(len(modules))]
+    if acting == "one":
+        return [list(range(len(modules)))]
+    groups: dict[str, list[int]] = {}
+    for index, module in enumerate(modules):
+        groups.setdefault(module.zmp_axis, []).append(index)
+    return list(groups.values())

@@ -12,14 +12,22 @@ axis in the robot's TOML (``JointSpec.axis``) through :attr:`ModuleSettings.axes
   ``"distance"`` between the ZMP and the polygon centre, so they can learn
   that moving is not worth it.
 
-The reward of a decision step is
+The reward of a decision step is the paper's
 
-.. math:: r = e^{-\alpha\, g}, \qquad g = \lVert p - p_c \rVert,
+.. math:: r = e^{-\alpha\, g},
 
-with :math:`p` the mean measured ZMP over the step, :math:`p_c` the centre
-(centroid) of the support polygon and :math:`\alpha` = ``reward_alpha`` in
-1/m. The default 50 /m is 0.5 per cm: a 1 cm gap gives 0.61, a 2 cm gap 0.37,
-so the reward is not flat over the gaps a standing robot meets.
+with :math:`\alpha` = ``reward_alpha`` in 1/m and the gap :math:`g` set by
+``reward_gap``: by default (``"own-axis"``) the absolute ZMP error on the
+module's own axis, :math:`g = |p_x - p_{c,x}|` for pitch modules and
+:math:`|p_y - p_{c,y}|` for roll modules (the distance for yaw modules);
+with ``"distance"`` the distance :math:`g = \lVert p - p_c \rVert` shared by
+all modules. Here :math:`p` is the mean measured ZMP over the step and
+:math:`p_c` the centre (centroid) of the support polygon. Modules act in
+turns, one per axis at a time (``acting``), so the own-axis error changes
+only through the one module of that axis that acted: the distance would mix
+in the step the module of the other axis took in the same decision. The
+default 100 /m is 1 per cm: a 2 mm gap gives 0.82, 6 mm 0.55, 1 cm 0.37, so
+the reward separates the gaps one 1-degree step makes.
 """
 
 from __future__ import annotations
@@ -30,6 +38,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
+from numpy.typing import NDArray
 
 from zmpq.exceptions import InvalidParameterError, UnknownChoiceError, ZmpqError
 from zmpq.learning.agent import AgentSettings
@@ -52,14 +61,21 @@ JOINT_AXES = ("yaw", "roll", "pitch")
 DEFAULT_AXES: Mapping[str, str] = MappingProxyType({"pitch": "x", "roll": "y", "yaw": "distance"})
 """Axis assignment: the ZMP error each kind of joint observes."""
 
-DEFAULT_ZMP_EDGES = (-0.012, -0.006, -0.002, 0.002, 0.006, 0.012)
-"""Bin edges of a signed ZMP error, in m (7 bins; the middle one is +-2 mm)."""
+DEFAULT_ZMP_EDGES = (-0.006, -0.002, 0.002, 0.006)
+"""Bin edges of a signed ZMP error, in m (5 bins; the middle one is +-2 mm, the
+outer ones beyond 6 mm, about the 6.7 mm one 1-degree ankle step moves the CoM)."""
 
 DEFAULT_DISTANCE_EDGES = (0.002, 0.006, 0.012)
 """Bin edges of the unsigned ZMP distance, in m (4 bins)."""
 
-DEFAULT_OFFSET_EDGES = (-0.6, -0.1, 0.1, 0.6)
-"""Bin edges of a module's own offset, in degrees (5 bins; the middle one is zero)."""
+DEFAULT_OFFSET_EDGES = (-0.5, 0.5)
+"""Bin edges of a module's own offset, in degrees (3 bins on the default
+1-degree grid: negative, zero, positive)."""
+
+ACTING = ("one-per-axis", "one", "all")
+"""Which modules act at a decision step: in each group of modules that observe
+the same ZMP axis, one module in turn (the others hold their offsets); a single
+module in turn; or every module at once."""
 
 MODULE_AGENT_SETTINGS = AgentSettings(
     learning_rate=0.3,
@@ -99,10 +115,12 @@ class ModuleSettings:
     """How every joint module acts, observes, is rewarded and learns.
 
     Attributes:
-        actions_deg: Offset increment of each action, in degrees.
+        actions_deg: Offset increment of each action, in degrees (the
+            issue's -1, 0, +1 by default).
         offset_step_deg: Grid spacing of a module's offset, in degrees (the
             actions must be multiples of it).
         max_offset_deg: Offsets are clipped to ``[-max, max]``, in degrees.
+        acting: One of :data:`ACTING`: which modules act at each decision.
         axes: ZMP error observed by each joint kind (keys :data:`JOINT_AXES`,
             values :data:`ZMP_AXES`).
         module_axes: Per-module overrides of ``axes``, by module name.
@@ -119,24 +137,29 @@ class ModuleSettings:
             the largest return :math:`1 / (1 - \\gamma)`.
         forgetting_default: Value forgotten entries decay to; ``None`` means
             the start value.
+        hold_preference: Added to the start value of the hold action (the
+            zero increment), so that in a state not tried yet a module holds
+            its offset instead of picking a move at random; 0 disables it.
         allow_blind: Only warn (instead of raising) about a module that sees no ZMP.
     """
 
-    actions_deg: tuple[float, ...] = (-0.25, 0.0, 0.25)
-    offset_step_deg: float = 0.25
+    actions_deg: tuple[float, ...] = (-1.0, 0.0, 1.0)
+    offset_step_deg: float = 1.0
     max_offset_deg: float = 2.0
+    acting: str = "one-per-axis"
     axes: Mapping[str, str] = field(default_factory=lambda: dict(DEFAULT_AXES))
     module_axes: Mapping[str, str] = field(default_factory=dict)
     offset_edges_deg: tuple[float, ...] = DEFAULT_OFFSET_EDGES
     zmp_edges: tuple[float, ...] = DEFAULT_ZMP_EDGES
     distance_edges: tuple[float, ...] = DEFAULT_DISTANCE_EDGES
-    reward_alpha: float = 50.0
-    reward_gap: str = "distance"
+    reward_alpha: float = 100.0
+    reward_gap: str = "own-axis"
     learner: str = "forgetting"
     agent: AgentSettings = MODULE_AGENT_SETTINGS
-    value_forgetting: float = 0.9
+    value_forgetting: float = 0.95
     initial_value: float | None = 1.0
     forgetting_default: float | None = None
+    hold_preference: float = 0.0
     allow_blind: bool = False
 
     def __post_init__(self) -> None:
@@ -150,6 +173,8 @@ class ModuleSettings:
             raise InvalidParameterError(
                 "actions_deg", self.actions_deg, f"non-empty multiples of {step} degree"
             )
+        if self.acting not in ACTING:
+            raise UnknownChoiceError("acting", self.acting, ACTING)
         for joint_axis, zmp_axis in self.axes.items():
             if joint_axis not in JOINT_AXES:
                 raise UnknownChoiceError("joint axis", joint_axis, JOINT_AXES)
@@ -167,6 +192,7 @@ class ModuleSettings:
         if self.learner not in LEARNERS:
             raise UnknownChoiceError("learner", self.learner, LEARNERS)
         in_range("value_forgetting", self.value_forgetting, 0.0, 1.0, closed_low=False)
+        in_range("hold_preference", self.hold_preference, 0.0, 1.0)
 
     @property
     def offset_count(self) -> int:
@@ -185,6 +211,13 @@ class ModuleSettings:
             return ()
         return self.distance_edges if zmp_axis == "distance" else self.zmp_edges
 
+    def initial_row(self) -> NDArray[np.float64]:
+        """Start values of one state's actions: :meth:`initial_q`, plus
+        ``hold_preference`` for the zero increment."""
+        row = np.full(len(self.actions_deg), self.initial_q())
+        row[np.asarray(self.actions_deg) == 0.0] += self.hold_preference
+        return row
+
     def initial_q(self) -> float:
         """Start value of the Q tables: ``initial_value``, or the largest return
         :math:`1 / (1 - \\gamma)` of a reward in (0, 1] (capped at 1e3)."""
@@ -198,7 +231,9 @@ class TrialSettings:
     """Timing of one learning episode (a standing trial in the analytic plant).
 
     Attributes:
-        duration: Simulated length of an episode, in s.
+        duration: Simulated length of an episode, in s (12 s: eleven
+            decisions, so that every module, acting in turns, gets about
+            two turns per episode).
         decision_period: Time between two decisions of the modules, in s; the
             first period only observes the initial ZMP.
         settle_time: Start of each decision period left out of the mean ZMP
@@ -214,7 +249,7 @@ class TrialSettings:
             learned gait), while the plant restarts at the reference posture.
     """
 
-    duration: float = 6.0
+    duration: float = 12.0
     decision_period: float = 1.0
     settle_time: float = 0.5
     dt: float = 0.02

@@ -3,7 +3,7 @@ r"""One learning episode: a fixed-length standing trial split into decision step
 The plant starts at the reference posture, the modules with the offsets of
 the previous episode (zero with ``TrialSettings.reset_offsets``). The first
 decision period only observes the ZMP; then, every ``decision_period``, all
-modules act (their offsets change, the stabilizer gets the new
+modules whose turn it is act (their offsets change, the stabilizer gets the new
 :class:`~zmpq.stabilizer.gait_offsets.GaitOffsets`), the plant runs for the
 period, and the reward comes from the mean measured ZMP :math:`\bar p` over
 the period after its ``settle_time``:
@@ -29,6 +29,7 @@ from zmpq.biped import Biped
 from zmpq.joint_modules.layer import JointModuleLayer
 from zmpq.joint_modules.scenarios import Scenario
 from zmpq.joint_modules.settings import TrialSettings
+from zmpq.learning.exploration import Choice
 from zmpq.plants.pinocchio_plant import PinocchioPlant
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.stabilizer import Stabilizer
@@ -36,8 +37,18 @@ from zmpq.support import SupportPolygon
 from zmpq.walk_plan import WalkPlan
 
 STANCE = ("left", "right")
-MODULE_FIELDS = ("state", "action", "offset_deg", "reward", "next_state", "draw", "explored")
-"""Per-module columns of the transition table."""
+MODULE_FIELDS = (
+    "state",
+    "acted",
+    "action",
+    "offset_deg",
+    "reward",
+    "next_state",
+    "draw",
+    "explored",
+)
+"""Per-module columns of the transition table (``action`` and ``draw`` are
+empty for a module that held its offset)."""
 
 
 @dataclass(frozen=True)
@@ -215,7 +226,7 @@ def _global_row(
 def _module_columns(
     layer: JointModuleLayer,
     states: list[int],
-    choices: list[Any],
+    choices: list[Choice | None],
     rewards: list[float],
     next_states: list[int],
 ) -> dict[tuple[str, str], Any]:
@@ -225,12 +236,13 @@ def _module_columns(
     ):
         values = (
             state,
-            choice.action,
+            choice is not None,
+            math.nan if choice is None else choice.action,
             module.offset_deg,
             reward,
             next_state,
-            choice.draw,
-            choice.explored,
+            math.nan if choice is None else choice.draw,
+            False if choice is None else choice.explored,
         )
         columns.update(
             {(module.name, name): v for name, v in zip(MODULE_FIELDS, values, strict=True)}
