@@ -11,7 +11,7 @@ from zmpq.biped import Biped
 from zmpq.cli import build_parser, main
 from zmpq.cli.learn import config_from_args
 
-TINY = ["--episodes", "2", "--duration", "2", "--quiet", "--processes", "1"]
+TINY = ["--episodes", "2", "--duration", "3", "--quiet", "--processes", "1"]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
@@ -35,7 +35,9 @@ def test_intermediate_workbook_has_a_sheet_per_episode_and_a_group_per_module(
     groups = set(sheets["episode 1"].columns.get_level_values(0))
     assert set(talos.module_names) <= groups
     assert ("left_ankle_pitch", "offset_deg") in sheets["episode 2"].columns
-    assert len(sheets["episode 1"]) == 1  # 2 s episode: one observation period, one decision
+    acted = [bool(sheets["episode 2"][(name, "acted")].iloc[0]) for name in talos.module_names]
+    assert sum(acted) == 3  # one pitch, one roll and one yaw module per decision
+    assert len(sheets["episode 1"]) == 1  # 3 s episode: ramp, observation, one decision
 
 
 def test_final_and_iterations_workbooks(learn_dir: Path) -> None:

@@ -18,12 +18,13 @@ from zmpq.joint_modules.layer import JointModuleLayer
 from zmpq.joint_modules.scenarios import Scenario
 from zmpq.joint_modules.settings import MissingZmpStateError, ModuleSettings, TrialSettings
 from zmpq.joint_modules.training import LearningConfig, train, train_many
+from zmpq.joint_modules.trial import run_episode
 from zmpq.learning.agent import AgentSettings
-from zmpq.stabilizer.gait_offsets import com_shift_jacobian
+from zmpq.stabilizer.gait_offsets import GaitOffsets, com_shift_jacobian
 from zmpq.stabilizer.stabilizer import Stabilizer
 from zmpq.walk_plan import WalkPlan
 
-SHORT = TrialSettings(duration=2.0)
+SHORT = TrialSettings(duration=3.0)  # the ramp, the observation period, one decision
 
 
 @pytest.fixture(scope="module")
@@ -158,6 +159,58 @@ def test_bad_module_settings_name_the_value_and_the_choices() -> None:
         ModuleSettings(zmp_edges=(0.01, -0.01))
     with pytest.raises(InvalidParameterError, match="settle_time"):
         TrialSettings(decision_period=0.5, settle_time=0.6)
+    with pytest.raises(InvalidParameterError, match="ramp_time"):
+        TrialSettings(ramp_time=-1.0)
+    with pytest.raises(InvalidParameterError, match="decision_period.*after the ramp"):
+        TrialSettings(duration=2.0, ramp_time=1.0)
+
+
+def _ankles_back(talos: Biped) -> JointModuleLayer:
+    layer = JointModuleLayer(talos, ModuleSettings(agent=AgentSettings(epsilon=0.0)), seed=0)
+    for module in layer.modules:
+        if module.name.endswith("ankle_pitch"):
+            module.offset_index = 1  # +1 degree: leans back, against the payload in front
+    return layer
+
+
+def test_carried_over_offsets_blend_in_monotonically_over_the_ramp(
+    talos: Biped, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    layer = _ankles_back(talos)
+    target = layer.gait_offsets()
+    sent: list[tuple[np.ndarray, np.ndarray]] = []
+    original = Stabilizer.set_gait_offsets
+
+    def record(self: Stabilizer, offsets: GaitOffsets) -> None:
+        sent.append((offsets.angles.copy(), offsets.com_shift_in_world.copy()))
+        original(self, offsets)
+
+    monkeypatch.setattr(Stabilizer, "set_gait_offsets", record)
+    settings = TrialSettings(duration=3.0, ramp_time=0.5)
+    run_episode(talos, layer, Scenario("payload-shift", 0), 0, settings, 100.0)
+    ramp = sent[: settings.ramp_ticks]
+    angles = np.array([angle for angle, _ in ramp])
+    knee = talos.module_names.index("left_knee")
+    ankle = talos.module_names.index("left_ankle_pitch")
+    assert (np.diff(angles[:, ankle]) > 0).all() and angles[0, ankle] < 0.05 * target.angles[ankle]
+    np.testing.assert_array_equal(angles[-1], target.angles)
+    assert (angles[:, knee] == 0).all()
+    for angle, shift in ramp:  # the CoM shift stays the one the angles imply
+        np.testing.assert_allclose(
+            shift, angle[ankle] / target.angles[ankle] * target.com_shift_in_world, atol=1e-15
+        )
+
+
+def test_the_ramp_keeps_the_start_up_swing_of_the_zmp_smaller(talos: Biped) -> None:
+    """A CoM target step first sends the ZMP the wrong way; a smooth ramp sends it less far."""
+    margins = []
+    for ramp_time in (0.0, 1.0):
+        settings = TrialSettings(duration=3.0, ramp_time=ramp_time)
+        result = run_episode(
+            talos, _ankles_back(talos), Scenario("payload-shift", 0), 0, settings, 100.0
+        )
+        margins.append(result.summary["min_margin_m"])
+    assert margins[1] > margins[0] + 0.002
 
 
 def test_scenario_validation_errors() -> None:

@@ -122,9 +122,6 @@ class JointModule:
 class OptimisticQLearning(QLearning):
     """Plain Q-learning whose table starts at ``initial_value`` instead of zero.
 
-    ``initial_value`` is one value, or one per action (a row repeated for
-    every state).
-
     Rewards are in (0, 1], so a zero start makes every untried action look
     worse than any tried one and greedy choices lock onto the first action
     tried; an optimistic start (Sutton and Barto, section 2.6) makes each
@@ -138,7 +135,7 @@ class OptimisticQLearning(QLearning):
         settings: AgentSettings,
         seed: int,
         *,
-        initial_value: float | NDArray[np.float64],
+        initial_value: float,
     ) -> None:
         super().__init__(n_states, n_actions, settings, seed)
         self._q[:] = initial_value
@@ -154,7 +151,7 @@ class OptimisticForgettingQLearning(ForgettingQLearning):
         settings: AgentSettings,
         seed: int,
         *,
-        initial_value: float | NDArray[np.float64],
+        initial_value: float,
         value_forgetting: float,
         forgetting_default: float,
     ) -> None:
@@ -170,12 +167,10 @@ class OptimisticForgettingQLearning(ForgettingQLearning):
 
 
 def _make_agent(n_states: int, n_actions: int, settings: ModuleSettings, seed: int) -> TabularAgent:
-    initial = settings.initial_row()
+    initial = settings.initial_q()
     if settings.learner == "plain":
         return OptimisticQLearning(n_states, n_actions, settings.agent, seed, initial_value=initial)
-    default = (
-        settings.initial_q() if settings.forgetting_default is None else settings.forgetting_default
-    )
+    default = initial if settings.forgetting_default is None else settings.forgetting_default
     return OptimisticForgettingQLearning(
         n_states,
         n_actions,

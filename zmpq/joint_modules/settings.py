@@ -38,7 +38,6 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
-from numpy.typing import NDArray
 
 from zmpq.exceptions import InvalidParameterError, UnknownChoiceError, ZmpqError
 from zmpq.learning.agent import AgentSettings
@@ -137,9 +136,6 @@ class ModuleSettings:
             the largest return :math:`1 / (1 - \\gamma)`.
         forgetting_default: Value forgotten entries decay to; ``None`` means
             the start value.
-        hold_preference: Added to the start value of the hold action (the
-            zero increment), so that in a state not tried yet a module holds
-            its offset instead of picking a move at random; 0 disables it.
         allow_blind: Only warn (instead of raising) about a module that sees no ZMP.
     """
 
@@ -159,7 +155,6 @@ class ModuleSettings:
     value_forgetting: float = 0.95
     initial_value: float | None = 1.0
     forgetting_default: float | None = None
-    hold_preference: float = 0.0
     allow_blind: bool = False
 
     def __post_init__(self) -> None:
@@ -192,7 +187,6 @@ class ModuleSettings:
         if self.learner not in LEARNERS:
             raise UnknownChoiceError("learner", self.learner, LEARNERS)
         in_range("value_forgetting", self.value_forgetting, 0.0, 1.0, closed_low=False)
-        in_range("hold_preference", self.hold_preference, 0.0, 1.0)
 
     @property
     def offset_count(self) -> int:
@@ -211,13 +205,6 @@ class ModuleSettings:
             return ()
         return self.distance_edges if zmp_axis == "distance" else self.zmp_edges
 
-    def initial_row(self) -> NDArray[np.float64]:
-        """Start values of one state's actions: :meth:`initial_q`, plus
-        ``hold_preference`` for the zero increment."""
-        row = np.full(len(self.actions_deg), self.initial_q())
-        row[np.asarray(self.actions_deg) == 0.0] += self.hold_preference
-        return row
-
     def initial_q(self) -> float:
         """Start value of the Q tables: ``initial_value``, or the largest return
         :math:`1 / (1 - \\gamma)` of a reward in (0, 1] (capped at 1e3)."""
@@ -231,17 +218,23 @@ class TrialSettings:
     """Timing of one learning episode (a standing trial in the analytic plant).
 
     Attributes:
-        duration: Simulated length of an episode, in s (12 s: eleven
-            decisions, so that every module, acting in turns, gets about
-            two turns per episode).
+        duration: Simulated length of an episode, in s (13 s: the ramp, one
+            observation period and eleven decisions, so that every module,
+            acting in turns, gets about two turns per episode).
         decision_period: Time between two decisions of the modules, in s; the
-            first period only observes the initial ZMP.
+            first period (after the ramp) only observes the initial ZMP.
         settle_time: Start of each decision period left out of the mean ZMP
             that makes the reward and the next state, in s. A CoM target shift
             first moves the ZMP the wrong way (to accelerate the CoM the ZMP
             must pass it: :math:`\\ddot c = \\omega^2 (c - p)`), for about
             0.5 s with the default DCM gain; rewarding that transient would
             punish the right action.
+        ramp_time: At the start of an episode the offsets carried over from
+            the previous one blend in from zero over this time, in s. The
+            plant restarts at the reference posture: applying the learned
+            CoM shift at once first swings the ZMP the wrong way (measured,
+            10 kg on and both ankle pitches at +1 degree: least margin
+            83.6 mm in the first second, 88.7 mm with a 1 s ramp).
         dt: Control and simulation period, in s (coarser than 1 kHz to keep
             episodes cheap; see docs/joint_modules.md for its validation).
         reset_offsets: Start every episode at zero offsets; by default the
@@ -249,9 +242,10 @@ class TrialSettings:
             learned gait), while the plant restarts at the reference posture.
     """
 
-    duration: float = 12.0
+    duration: float = 13.0
     decision_period: float = 1.0
     settle_time: float = 0.5
+    ramp_time: float = 1.0
     dt: float = 0.02
     reset_offsets: bool = False
 
@@ -260,11 +254,13 @@ class TrialSettings:
         positive("decision_period", self.decision_period)
         positive("dt", self.dt)
         in_range("settle_time", self.settle_time, 0.0, self.decision_period - self.dt)
+        in_range("ramp_time", self.ramp_time, 0.0, self.duration)
         if self.ticks_per_decision < 1 or self.decisions < 1:
             raise InvalidParameterError(
                 "decision_period",
                 self.decision_period,
-                f"at least dt ({self.dt} s) and at most half the duration ({self.duration} s)",
+                f"at least dt ({self.dt} s) and at most half the duration after the ramp "
+                f"({self.duration} - {self.ramp_time} s)",
             )
 
     @property
@@ -278,6 +274,11 @@ class TrialSettings:
         return round(self.settle_time / self.dt)
 
     @property
+    def ramp_ticks(self) -> int:
+        """Ticks over which the carried-over offsets blend in."""
+        return round(self.ramp_time / self.dt)
+
+    @property
     def decisions(self) -> int:
-        """Decision steps per episode (after the initial observation period)."""
-        return round(self.duration / self.decision_period) - 1
+        """Decision steps per episode (after the ramp and the observation period)."""
+        return round((self.duration - self.ramp_time) / self.decision_period) - 1

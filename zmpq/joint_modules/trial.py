@@ -1,12 +1,15 @@
 r"""One learning episode: a fixed-length standing trial split into decision steps.
 
 The plant starts at the reference posture, the modules with the offsets of
-the previous episode (zero with ``TrialSettings.reset_offsets``). The first
-decision period only observes the ZMP; then, every ``decision_period``, all
-modules whose turn it is act (their offsets change, the stabilizer gets the new
+the previous episode (zero with ``TrialSettings.reset_offsets``), which
+blend in from zero over ``ramp_time`` (smoothstep :math:`w = 3x^2 - 2x^3` of
+the elapsed fraction :math:`x`). This ramp and one decision period only
+observe the ZMP; then, every ``decision_period``, the modules whose turn it
+is act (their offsets change, the stabilizer gets the new
 :class:`~zmpq.stabilizer.gait_offsets.GaitOffsets`), the plant runs for the
-period, and the reward comes from the mean measured ZMP :math:`\bar p` over
-the period after its ``settle_time``:
+period, and the rewards come from the mean measured ZMP :math:`\bar p` over
+the period after its ``settle_time`` (each module's gap is set by
+``ModuleSettings.reward_gap``). The step's own reward column is
 
 .. math:: r = e^{-\alpha \lVert \bar p - p_c \rVert}
 
@@ -31,6 +34,7 @@ from zmpq.joint_modules.scenarios import Scenario
 from zmpq.joint_modules.settings import TrialSettings
 from zmpq.learning.exploration import Choice
 from zmpq.plants.pinocchio_plant import PinocchioPlant
+from zmpq.stabilizer.gait_offsets import GaitOffsets
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.stabilizer import Stabilizer
 from zmpq.support import SupportPolygon
@@ -111,10 +115,26 @@ class _Trial:
         self.settings = settings
         self.tick = 0
 
+    def observe(self, offsets: GaitOffsets) -> Window:
+        """The first period of an episode: blend ``offsets`` in over the ramp,
+        then run one decision period; summarise the measured ZMP."""
+        ramp = self.settings.ramp_ticks
+        if ramp == 0:
+            self.stabilizer.set_gait_offsets(offsets)
+        ticks = ramp + self.settings.ticks_per_decision
+        return self._run(ticks, ramp + self.settings.settle_ticks, offsets)
+
     def run(self) -> Window:
         """Run one decision period and summarise the measured ZMP."""
-        zmps = np.full((self.settings.ticks_per_decision, 2), np.nan)
+        return self._run(self.settings.ticks_per_decision, self.settings.settle_ticks, None)
+
+    def _run(self, ticks: int, settle_ticks: int, ramp_to: GaitOffsets | None) -> Window:
+        zmps = np.full((ticks, 2), np.nan)
         for row in range(len(zmps)):
+            if ramp_to is not None and row < self.settings.ramp_ticks:
+                self.stabilizer.set_gait_offsets(
+                    _blend(ramp_to, (row + 1) / self.settings.ramp_ticks)
+                )
             plant = self.plant
             solution = self.stabilizer.step(plant.q, plant.v, self.plan, self.tick, plant.contacts)
             plant.step(solution.tau, self.plan.dt)
@@ -123,7 +143,7 @@ class _Trial:
             if plant.fall() is not None:
                 break
         measured = np.isfinite(zmps).all(axis=1)
-        finite, settled = zmps[measured], zmps[self.settings.settle_ticks :]
+        finite, settled = zmps[measured], zmps[settle_ticks:]
         settled = settled[np.isfinite(settled).all(axis=1)]
         margins = [self.polygon.margin(zmp) for zmp in finite]
         fell = self.plant.fall() is not None
@@ -169,11 +189,9 @@ def run_episode(
     )
     centre = trial.polygon.centroid
     epsilon = layer.epsilon if layer is not None else 0.0
-    if layer is not None:
-        if settings.reset_offsets:
-            layer.reset()
-        trial.stabilizer.set_gait_offsets(layer.gait_offsets())
-    window = trial.run()
+    if layer is not None and settings.reset_offsets:
+        layer.reset()
+    window = trial.observe(layer.gait_offsets() if layer is not None else GaitOffsets.zeros())
     windows = [window]
     rows: list[dict[tuple[str, str], Any]] = []
     states = layer.states(window.zmp_in_world, centre) if layer is not None else []
@@ -200,6 +218,12 @@ def run_episode(
     summary = _summary(episode, scenario, layer, trial, windows, rows, epsilon)
     summary["wall_time_s"] = time.perf_counter() - start
     return EpisodeResult(_transition_frame(rows), summary)
+
+
+def _blend(offsets: GaitOffsets, fraction: float) -> GaitOffsets:
+    """``offsets`` scaled by the smoothstep of ``fraction`` in [0, 1]."""
+    weight = fraction * fraction * (3.0 - 2.0 * fraction)
+    return GaitOffsets(weight * offsets.angles, weight * offsets.com_shift_in_world)
 
 
 def _gap(window: Window, centre: NDArray) -> float:

@@ -2,8 +2,9 @@
 
 * ``intermediate.xlsx``: one sheet per episode, one row per decision step:
   the step, the mean measured ZMP, its gap to the polygon centre, the least
-  margin, the reward, then a column group per module (state, action, offset,
-  next state, random draw, explored).
+  margin, the reward, then a column group per module (state, whether it
+  acted, action, offset, reward, next state, random draw, explored; action
+  and draw are empty for a module that held its offset).
 * ``final.xlsx``: a ``summary`` sheet (per episode: total and mean reward,
   mean gap, least margin, fall, epsilon, final offsets), then one sheet per
   episode with each module's Q table at the end of the episode and its greedy
