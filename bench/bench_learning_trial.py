@@ -1,6 +1,6 @@
 """Benchmark: cost of a learning episode, and whether a coarse control period changes it.
 
-One 6 s standing episode of the joint modules (payload-shift, payload on,
+One default standing episode of the joint modules (payload-shift, payload on,
 same seed, so the same actions while the ZMP stays in the same bins) is run
 at 1 kHz and at coarser control periods. Printed per period: wall time per
 episode, ticks per second, and the largest difference of the per-decision
