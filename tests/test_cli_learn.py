@@ -8,9 +8,10 @@ import pandas as pd
 import pytest
 
 from zmpq.biped import Biped
-from zmpq.cli import main
+from zmpq.cli import build_parser, main
+from zmpq.cli.learn import config_from_args
 
-TINY = ["--episodes", "2", "--duration", "2", "--quiet", "--processes", "1"]
+TINY = ["--episodes", "2", "--duration", "3", "--quiet", "--processes", "1"]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
@@ -34,7 +35,9 @@ def test_intermediate_workbook_has_a_sheet_per_episode_and_a_group_per_module(
     groups = set(sheets["episode 1"].columns.get_level_values(0))
     assert set(talos.module_names) <= groups
     assert ("left_ankle_pitch", "offset_deg") in sheets["episode 2"].columns
-    assert len(sheets["episode 1"]) == 1  # 2 s episode: one observation period, one decision
+    acted = [bool(sheets["episode 2"][(name, "acted")].iloc[0]) for name in talos.module_names]
+    assert sum(acted) == 3  # one pitch, one roll and one yaw module per decision
+    assert len(sheets["episode 1"]) == 1  # 3 s episode: ramp, observation, one decision
 
 
 def test_final_and_iterations_workbooks(learn_dir: Path) -> None:
@@ -81,6 +84,8 @@ def test_evaluate_writes_the_table_and_the_plot(
         (["--payload", "ten:0,0"], "--payload"),
         (["--method", "random"], "unknown method 'random'"),
         (["--seeds", "0"], "--seeds"),
+        (["--acting", "everyone"], "unknown acting 'everyone'; known: all, one, one-per-axis"),
+        (["--action-deg", "0"], "--action-deg"),
     ],
 )
 def test_bad_arguments_exit_2_with_a_message(
@@ -88,3 +93,17 @@ def test_bad_arguments_exit_2_with_a_message(
 ) -> None:
     assert main(["learn", "--out", str(tmp_path), *TINY, *extra]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_default_config_steps_one_degree_in_turns_and_action_deg_scales_the_grid() -> None:
+    parser = build_parser()
+    default = config_from_args(parser.parse_args(["learn"])).modules
+    assert default.actions_deg == (-1.0, 0.0, 1.0) and default.acting == "one-per-axis"
+    quarter = config_from_args(
+        parser.parse_args(["learn", "--action-deg", "0.25", "--acting", "all"])
+    ).modules
+    assert quarter.actions_deg == (-0.25, 0.0, 0.25) and quarter.offset_step_deg == 0.25
+    assert quarter.acting == "all"
+    assert quarter.offset_edges_deg == pytest.approx(
+        [0.25 * edge for edge in default.offset_edges_deg]
+    )
