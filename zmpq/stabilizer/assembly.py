@@ -150,10 +150,14 @@ def project_cost(
     hessian = matrix.T @ matrix
     linear = matrix.T @ residual
     rows, targets, scales = force
-    if rows.shape[0]:
-        scaled = rows * scales.reshape(-1, 1)
-        hessian[n_free:, n_free:] += scaled.T @ scaled
-        linear[n_free:] -= scaled.T @ (targets * scales)
+    for r in range(rows.shape[0]):  # force rows are sparse (the regularisation's are I)
+        nonzero = np.flatnonzero(rows[r])
+        weight = scales[r] ** 2
+        for a in nonzero:
+            entry = weight * rows[r, a]
+            linear[n_free + a] -= entry * targets[r]
+            for b in nonzero:
+                hessian[n_free + a, n_free + b] += entry * rows[r, b]
     for i in range(n):
         hessian[i, i] += regularization
     return hessian, linear
