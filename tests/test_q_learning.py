@@ -105,3 +105,13 @@ def test_bad_table_sizes_are_rejected(n_states: int, n_actions: int) -> None:
 def test_non_finite_reward_is_rejected() -> None:
     with pytest.raises(InvalidParameterError, match="`reward` must be a finite"):
         QLearning(2, 2).update(Transition(0, 0, float("inf"), 1, False))
+
+
+def test_an_optimistic_start_fills_the_table_and_rejects_nan() -> None:
+    agent = QLearning(3, 2, AgentSettings(learning_rate=0.5, gamma=0.3))
+    agent.start_values_at(1.0)
+    np.testing.assert_array_equal(agent.q_table, np.ones((3, 2)))
+    agent.update(Transition(0, 1, 0.2, 2, False))  # learning moves from the start value
+    assert agent.q_table[0, 1] == pytest.approx(1.0 + 0.5 * (0.2 + 0.3 * 1.0 - 1.0))
+    with pytest.raises(InvalidParameterError, match="initial value"):
+        agent.start_values_at(math.nan)

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from zmpq.joint_modules.settings import MissingZmpStateError, ModuleSettings
-from zmpq.learning.agent import AgentSettings, TabularAgent, Transition
+from zmpq.learning.agent import TabularAgent, Transition
 from zmpq.learning.exploration import Choice
 from zmpq.learning.forgetting_q_learning import ForgettingQLearning
 from zmpq.learning.q_learning import QLearning
@@ -119,64 +119,27 @@ class JointModule:
         self.agent.end_episode()
 
 
-class OptimisticQLearning(QLearning):
-    """Plain Q-learning whose table starts at ``initial_value`` instead of zero.
+def _make_agent(n_states: int, n_actions: int, settings: ModuleSettings, seed: int) -> TabularAgent:
+    """The module's learner, its table started at ``settings.initial_q()``.
 
     Rewards are in (0, 1], so a zero start makes every untried action look
     worse than any tried one and greedy choices lock onto the first action
     tried; an optimistic start (Sutton and Barto, section 2.6) makes each
     action worth trying once.
     """
-
-    def __init__(
-        self,
-        n_states: int,
-        n_actions: int,
-        settings: AgentSettings,
-        seed: int,
-        *,
-        initial_value: float,
-    ) -> None:
-        super().__init__(n_states, n_actions, settings, seed)
-        self._q[:] = initial_value
-
-
-class OptimisticForgettingQLearning(ForgettingQLearning):
-    """Forgetting Q-learning whose table starts at ``initial_value`` (see above)."""
-
-    def __init__(
-        self,
-        n_states: int,
-        n_actions: int,
-        settings: AgentSettings,
-        seed: int,
-        *,
-        initial_value: float,
-        value_forgetting: float,
-        forgetting_default: float,
-    ) -> None:
-        super().__init__(
+    initial = settings.initial_q()
+    agent: TabularAgent
+    if settings.learner == "plain":
+        agent = QLearning(n_states, n_actions, settings.agent, seed)
+    else:
+        default = initial if settings.forgetting_default is None else settings.forgetting_default
+        agent = ForgettingQLearning(
             n_states,
             n_actions,
-            settings,
+            settings.agent,
             seed,
-            value_forgetting=value_forgetting,
-            forgetting_default=forgetting_default,
+            value_forgetting=settings.value_forgetting,
+            forgetting_default=default,
         )
-        self._q[:] = initial_value
-
-
-def _make_agent(n_states: int, n_actions: int, settings: ModuleSettings, seed: int) -> TabularAgent:
-    initial = settings.initial_q()
-    if settings.learner == "plain":
-        return OptimisticQLearning(n_states, n_actions, settings.agent, seed, initial_value=initial)
-    default = initial if settings.forgetting_default is None else settings.forgetting_default
-    return OptimisticForgettingQLearning(
-        n_states,
-        n_actions,
-        settings.agent,
-        seed,
-        initial_value=initial,
-        value_forgetting=settings.value_forgetting,
-        forgetting_default=default,
-    )
+    agent.start_values_at(initial)
+    return agent

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from zmpq.exceptions import InvalidParameterError
 from zmpq.learning.exploration import Choice, Exploration, select_action
-from zmpq.validation import in_range
+from zmpq.validation import finite, in_range
 
 
 class Transition(NamedTuple):
@@ -127,6 +127,10 @@ class TabularAgent(ABC):
     def q_table(self) -> NDArray[np.float64]:
         """A copy of the action values, shape ``(n_states, n_actions)``."""
         return self._q.copy()
+
+    def start_values_at(self, value: float) -> None:
+        """Set every action value to ``value`` (an optimistic start, before learning)."""
+        self._q[:] = finite("initial value", value)
 
     @property
     def counts(self) -> NDArray[np.int64]:
