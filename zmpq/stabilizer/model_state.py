@@ -146,7 +146,7 @@ class ModelState:
 
     def _update_corners(self, stance: tuple[str, ...]) -> None:
         self.contact_jacobian, self.contact_corners = corner_terms(
-            _stance_indices(stance),
+            stance_indices(stance),
             self.soles.rotations,
             self.soles.positions,
             self.soles.jacobians,
@@ -189,7 +189,8 @@ class SoleStack:
 
 
 @lru_cache(maxsize=8)
-def _stance_indices(stance: tuple[str, ...]) -> NDArray:
+def stance_indices(stance: tuple[str, ...]) -> NDArray:
+    """Positions of the ``stance`` sides in :data:`~zmpq.description.SIDES` (read-only, cached)."""
     indices = np.array([SIDES.index(side) for side in stance], dtype=np.int64)
     indices.flags.writeable = False
     return indices

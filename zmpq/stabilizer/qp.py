@@ -69,7 +69,7 @@ from numpy.typing import NDArray
 
 from zmpq.description import SIDES
 from zmpq.stabilizer import assembly
-from zmpq.stabilizer.model_state import ModelState
+from zmpq.stabilizer.model_state import ModelState, stance_indices
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.tasks.task import Task
 from zmpq.walk_plan import WalkPlan
@@ -214,7 +214,7 @@ def task_rows(
         sizes[block // 2].append((task.weight, len(target)))
     return (
         _stack(blocks[0], blocks[1], sizes[0], state.nv),
-        _stack(blocks[2], blocks[3], sizes[1], 12 * len(state.stance)),
+        _stack(blocks[2], blocks[3], sizes[1], len(state.contact_jacobian)),
     )
 
 
@@ -324,7 +324,6 @@ def qp_layout(
     lower, upper = np.full(n, -UNBOUNDED), np.full(n, UNBOUNDED)
     lower[n_free + 2 :: 3] = min_normal_force
     indices = {
-        "stance_indices": [SIDES.index(side) for side in stance],
         "dependent": dependent,
         "free": free,
         "free_joints": [joints.index(i) for i in free],
@@ -334,7 +333,13 @@ def qp_layout(
     arrays: dict[str, NDArray] = {
         name: np.array(values, dtype=np.int64) for name, values in indices.items()
     }
-    arrays.update(full_matrix=full_matrix, inequalities=inequalities, lower=lower, upper=upper)
+    arrays.update(
+        stance_indices=stance_indices(stance),
+        full_matrix=full_matrix,
+        inequalities=inequalities,
+        lower=lower,
+        upper=upper,
+    )
     for array in arrays.values():
         array.flags.writeable = False
     return QpLayout(nv=nv, stance=stance, variables=n, n_free=n_free, **arrays)
