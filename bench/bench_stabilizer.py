@@ -38,10 +38,10 @@ ROUNDS = 2
 
 
 def replay(
-    biped: Biped, plan: WalkPlan, log, solver: str
+    biped: Biped, plan: WalkPlan, log, settings: StabilizerSettings
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Wall and CPU time of ``Stabilizer.step`` and backend time, in us, per logged state."""
-    stabilizer = Stabilizer(biped, StabilizerSettings(solver=solver))
+    stabilizer = Stabilizer(biped, settings)
     # rows contiguous, as the plant's state is in the closed loop
     qs = np.ascontiguousarray(log[[f"q_{i}" for i in range(biped.nq)]].to_numpy())
     vs = np.ascontiguousarray(log[[f"v_{i}" for i in range(biped.nv)]].to_numpy())
@@ -59,6 +59,16 @@ def replay(
     return wall, cpu, backend
 
 
+CANDIDATES = {
+    "daqp": StabilizerSettings(solver="daqp"),
+    "daqp via qpsolvers": StabilizerSettings(solver="daqp", direct_daqp=False),
+} | {
+    name: StabilizerSettings(solver=name) for name in qpsolvers.available_solvers if name != "daqp"
+}
+"""What is replayed: the default (DAQP called directly), DAQP through
+qpsolvers' wrapper, and every other installed qpsolvers backend."""
+
+
 def verdict(value: float, limit: float, below: bool = True) -> str:
     ok = value <= limit if below else value >= limit
     return "pass" if ok else "FAIL"
@@ -73,20 +83,22 @@ def main() -> None:
     summary = result.summary
     cpu_seconds = summary["cpu_time_s"]
     simulated = summary["duration_s"]
+    width = max(len(label) for label in CANDIDATES)
     print(f"Talos {STEPS}-step walk, {len(plan)} ticks at 1 kHz, load {os.getloadavg()[0]:.1f}")
     header = (
-        f"{'backend':<9} {'wall med':>8} {'wall p99':>8} {'CPU med':>8} {'CPU p99':>8} "
+        f"{'backend':<{width}} {'wall med':>8} {'wall p99':>8} {'CPU med':>8} {'CPU p99':>8} "
         f"{'QP med':>7}  "
         f"(us per tick)  targets median <= {TARGET_MEDIAN_US:.0f}, p99 <= {TARGET_P99_US:.0f}"
     )
     print(header)
     print("-" * len(header))
-    solvers = sorted(qpsolvers.available_solvers, key=lambda name: name != default)
-    samples: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {s: [] for s in solvers}
+    samples: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {
+        label: [] for label in CANDIDATES
+    }
     for _ in range(ROUNDS):  # interleaved, so that a slow spell of the machine hits every backend
-        for solver in solvers:
-            samples[solver].append(replay(biped, plan, result.log, solver))
-    for solver in solvers:
+        for label, settings in CANDIDATES.items():
+            samples[label].append(replay(biped, plan, result.log, settings))
+    for solver in CANDIDATES:
         wall, cpu, backend = (np.concatenate(parts) for parts in zip(*samples[solver], strict=True))
         row = [
             np.median(wall),
@@ -95,7 +107,7 @@ def main() -> None:
             np.percentile(cpu, 99),
             np.median(backend),
         ]
-        text = f"{solver:<9} " + " ".join(f"{value:>8.0f}" for value in row[:4])
+        text = f"{solver:<{width}} " + " ".join(f"{value:>8.0f}" for value in row[:4])
         text += f" {row[4]:>7.0f}"
         if solver == default:
             text += (

@@ -12,6 +12,7 @@ import pinocchio as pin
 import pytest
 
 from zmpq.biped import Biped
+from zmpq.stabilizer import solve
 from zmpq.stabilizer.model_state import ModelState
 from zmpq.stabilizer.qp import build_qp, stance_sole_acceleration
 from zmpq.stabilizer.settings import StabilizerSettings
@@ -169,3 +170,29 @@ def test_every_y_satisfies_the_eliminated_equalities(talos: Biped, stance) -> No
             ).vector
             expected = stance_sole_acceleration(state, side, SETTINGS)
             np.testing.assert_allclose(acceleration, expected, atol=1e-6)
+
+
+@pytest.mark.parametrize("stance", STANCES)
+def test_direct_daqp_gives_the_qpsolvers_solution_to_the_bit(talos: Biped, stance) -> None:
+    for seed in range(8):
+        problem = solved(talos, seed, stance)[3]
+        upper_before = problem.stacked_upper.copy()
+        direct = solve_qp(problem, "daqp")
+        through = solve_qp(problem, "daqp", direct_daqp=False)
+        assert direct.found and through.found
+        np.testing.assert_array_equal(direct.y, through.y)
+        np.testing.assert_array_equal(direct.tau, through.tau)
+        np.testing.assert_array_equal(problem.stacked_upper, upper_before)  # inputs not written
+        assert not solve._inequality_sense(len(upper_before)).any()  # the cached sense neither
+
+
+def test_stacked_bounds_are_the_problems_bounds(talos: Biped) -> None:
+    problem = solved(talos, 2, ("left",))[3]
+    n = len(problem.q)
+    assert np.shares_memory(problem.ub, problem.stacked_upper)
+    assert np.shares_memory(problem.h, problem.stacked_upper)
+    np.testing.assert_array_equal(problem.stacked_upper, np.concatenate([problem.ub, problem.h]))
+    np.testing.assert_array_equal(problem.stacked_lower[:n], problem.lb)
+    assert (problem.stacked_lower[n:] == -1e30).all() and len(problem.stacked_lower) == n + len(
+        problem.h
+    )

@@ -37,11 +37,13 @@ def test_unknown_backend_lists_the_installed_ones(talos: Biped) -> None:
     assert check_solver("daqp") == "daqp"
 
 
-@pytest.mark.parametrize("solver", ["daqp", "quadprog"])
-def test_infeasible_problem_is_reported_not_raised(talos: Biped, solver: str) -> None:
+@pytest.mark.parametrize(
+    ("solver", "direct"), [("daqp", True), ("daqp", False), ("quadprog", False)]
+)
+def test_infeasible_problem_is_reported_not_raised(talos: Biped, solver: str, direct: bool) -> None:
     # each corner must push 20 kN: no torque within the limits can hold that
     problem = problem_for(talos, StabilizerSettings(min_normal_force=2e4))
-    solution = solve_qp(problem, solver)
+    solution = solve_qp(problem, solver, direct_daqp=direct)
     assert not solution.found
     assert solver in solution.status
     assert np.isnan(solution.tau).all()

@@ -209,8 +209,14 @@ def constraints(
     acceleration_bounds: tuple[NDArray, NDArray],
     joints: tuple[NDArray, NDArray, NDArray],
     layout_arrays: tuple[NDArray, NDArray, NDArray],
-) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """``G, h, lb, ub`` on ``y``: torque rows, friction rows, stance-leg acceleration rows, bounds.
+) -> tuple[NDArray, NDArray, NDArray]:
+    """``G`` and the stacked bounds ``[lb; -inf]``, ``[ub; h]`` on ``y``.
+
+    ``G`` holds the torque rows, the friction rows and the stance-leg
+    acceleration rows; the first ``len(y)`` bounds are the variables' own,
+    the rest bound ``G y`` (below by ``-1e30``, DAQP's "no bound", the value
+    qpsolvers passes it too). This is the layout DAQP takes, so the arrays
+    reach it without a copy.
 
     Args:
         torque: ``T`` ``(12, n)``.
@@ -220,14 +226,16 @@ def constraints(
         acceleration_bounds: Least and largest joint accelerations ``(12,)`` each.
         joints: Module-order positions of the free joints, of the stance-leg
             joints, and the velocity indices of the stance-leg joints.
-        layout_arrays: ``G`` with the friction rows, and the bounds before
-            the joint limits, of the layout.
+        layout_arrays: ``G`` with the friction rows, and the stacked bounds
+            before the joint and torque limits, of the layout.
     """
     template, lower_template, upper_template = layout_arrays
     free_joints, dependent_joints, dependent_rows = joints
     low, high = acceleration_bounds
-    matrix, vector = template.copy(), np.zeros(template.shape[0])
+    matrix = template.copy()
+    lower, upper = lower_template.copy(), upper_template.copy()
     n, rows = full.shape[1] - 1, dependent_joints.shape[0]
+    vector = upper[n:]  # h, a view
     matrix[:12], matrix[12:24] = torque, -torque
     vector[:12] = torque_limits - torque_offset
     vector[12:24] = torque_limits + torque_offset
@@ -236,10 +244,9 @@ def constraints(
         row, joint = full[dependent_rows[i]], dependent_joints[i]
         matrix[start + i], matrix[start + rows + i] = row[:n], -row[:n]
         vector[start + i], vector[start + rows + i] = high[joint] - row[n], row[n] - low[joint]
-    lower, upper = lower_template.copy(), upper_template.copy()
     for i in range(free_joints.shape[0]):
         lower[i], upper[i] = low[free_joints[i]], high[free_joints[i]]
-    return matrix, vector, lower, upper
+    return matrix, lower, upper
 
 
 @njit(cache=True)
@@ -267,7 +274,8 @@ def assemble(
             joint-limit horizon (s), acceleration cap (rad/s^2), regularization.
 
     Returns:
-        ``(P, q, G, h, lb, ub, S, x0, T, t)``.
+        ``(P, q, G, [lb; -inf], [ub; h], S, x0, T, t)``, bounds stacked
+        as in :func:`constraints`.
     """
     stance, dependent, free, template = layout[0], layout[1], layout[2], layout[3]
     full = eliminate(dynamics, soles, stance, (scalars[0], scalars[1]), (dependent, free, template))
@@ -277,7 +285,7 @@ def assemble(
     limits = joint_acceleration_bounds(
         joints[0], joints[1], joints[2], joints[3], scalars[2], scalars[3]
     )
-    matrix, vector, lower, upper = constraints(
+    matrix, lower, upper = constraints(
         torque,
         offset,
         joints[4],
@@ -291,7 +299,6 @@ def assemble(
         hessian,
         linear,
         matrix,
-        vector,
         lower,
         upper,
         full[:, :n].copy(),

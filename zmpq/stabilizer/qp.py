@@ -77,6 +77,9 @@ from zmpq.walk_plan import WalkPlan
 UNBOUNDED = 1e6
 """Bound used for variables without a limit (tangential forces)."""
 
+NO_BOUND = 1e30
+"""DAQP's "no bound" (what qpsolvers passes it below ``G y``)."""
+
 REGULARIZATION = 1e-8
 """Tikhonov weight on every QP variable, keeping the Hessian positive definite."""
 
@@ -100,6 +103,9 @@ class StabilizerProblem(qpsolvers.Problem):
         torque_matrix: ``(12, len(y))`` map :math:`T` with :math:`\tau = T y + t`.
         torque_offset: ``(12,)`` offset :math:`t`, in N m.
         contact_jacobian_transpose: ``(nv, 3 * corners)`` :math:`J_c^\top`.
+        stacked_lower: ``[lb; -1e30]``, the lower bounds of ``y`` then of
+            ``G y`` (none), as DAQP takes them.
+        stacked_upper: ``[ub; h]`` (``ub`` and ``h`` are views of it).
     """
 
     def __init__(
@@ -110,8 +116,10 @@ class StabilizerProblem(qpsolvers.Problem):
         state: ModelState,
         layout: QpLayout,
     ) -> None:
-        hessian, linear, matrix, vector, lower, upper = arrays
-        super().__init__(hessian, linear, matrix, vector, None, None, lower, upper)
+        hessian, linear, matrix, lower, upper = arrays
+        n = len(linear)
+        super().__init__(hessian, linear, matrix, upper[n:], None, None, lower[:n], upper[:n])
+        self.stacked_lower, self.stacked_upper = lower, upper
         self.nv = layout.nv
         self.stance = layout.stance
         self.free_indices = layout.free
@@ -256,8 +264,9 @@ class QpLayout:
         full_matrix: :math:`[S \\mid x_0]` with its constant rows (free joints,
             forces) filled in.
         inequalities: ``G`` with the friction rows filled in.
-        lower: Lower bounds on ``y`` before the joint limits.
-        upper: Upper bounds on ``y`` before the joint limits.
+        lower: Lower bounds on ``y`` before the joint limits, then ``-1e30``
+            for the rows of ``G`` (stacked as DAQP takes them).
+        upper: Upper bounds on ``y`` before the joint limits, then room for ``h``.
     """
 
     nv: int
@@ -321,8 +330,10 @@ def qp_layout(
     inequalities = np.zeros((24 + 4 * corners + 2 * (len(dependent) - 6), n))
     friction = inequalities[24 : 24 + 4 * corners, n_free:].reshape(corners, 4, corners, 3)
     friction[np.arange(corners), :, np.arange(corners)] = _pyramid(mu)
-    lower, upper = np.full(n, -UNBOUNDED), np.full(n, UNBOUNDED)
-    lower[n_free + 2 :: 3] = min_normal_force
+    rows = len(inequalities)
+    lower = np.concatenate([np.full(n, -UNBOUNDED), np.full(rows, -NO_BOUND)])
+    upper = np.concatenate([np.full(n, UNBOUNDED), np.zeros(rows)])
+    lower[n_free + 2 : n : 3] = min_normal_force
     indices = {
         "dependent": dependent,
         "free": free,

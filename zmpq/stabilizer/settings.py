@@ -19,6 +19,11 @@ class StabilizerSettings:
 
     Attributes:
         solver: qpsolvers backend name (``"daqp"``, ``"quadprog"``, ``"osqp"``).
+        direct_daqp: Call DAQP directly, with the bounds the QP assembly
+            already stacked in its layout (the call qpsolvers' wrapper makes,
+            giving the same solution, without its per-call conversions);
+            ``False`` routes DAQP through ``qpsolvers.solve_problem`` like
+            every other backend.
         dcm_gain: Convergence rate :math:`k` of the DCM error, in 1/s.
         com_height_stiffness: CoM height stiffness, in 1/s^2.
         com_height_damping: CoM height damping, in 1/s.
@@ -44,6 +49,7 @@ class StabilizerSettings:
     """
 
     solver: str = "daqp"
+    direct_daqp: bool = True
     dcm_gain: float = 3.0
     com_height_stiffness: float = 100.0
     com_height_damping: float = 20.0
@@ -67,7 +73,7 @@ class StabilizerSettings:
 
     def __post_init__(self) -> None:
         for field in fields(self):
-            if field.name not in ("solver", "cop_inset"):
+            if field.name not in ("solver", "direct_daqp", "cop_inset"):
                 positive(field.name, getattr(self, field.name))
         if self.cop_inset < 0.0:
             positive("cop_inset", self.cop_inset)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
+import daqp
 import numpy as np
 import qpsolvers
 import scipy.sparse as sparse
@@ -65,7 +67,10 @@ class StabilizerSolution:
 
 
 def solve_qp(
-    problem: StabilizerProblem, solver: str = "daqp", initvals: NDArray | None = None
+    problem: StabilizerProblem,
+    solver: str = "daqp",
+    initvals: NDArray | None = None,
+    direct_daqp: bool = True,
 ) -> StabilizerSolution:
     """Solve ``problem`` with the qpsolvers backend ``solver``.
 
@@ -74,11 +79,17 @@ def solve_qp(
         solver: Backend name, one of ``qpsolvers.available_solvers``.
         initvals: Warm start in the backend's variables (the ``y`` of the
             previous solution), passed to the backends of :data:`WARM_STARTED`.
+        direct_daqp: For ``"daqp"``, call ``daqp.solve`` directly on the
+            problem's stacked bounds instead of through
+            ``qpsolvers.solve_problem`` (same call, same solution, about 10 us
+            less per tick); see :func:`solve_daqp`.
 
     Raises:
         UnknownChoiceError: ``solver`` is not an installed backend.
     """
     check_solver(solver)
+    if solver == "daqp" and direct_daqp:
+        return solve_daqp(problem)
     start = time.perf_counter()
     try:
         result = qpsolvers.solve_problem(
@@ -92,11 +103,53 @@ def solve_qp(
             len(problem.corners_in_world), time.perf_counter() - start, f"{solver} error: {err}"
         )
     elapsed = time.perf_counter() - start
-    if not result.found or result.x is None or not math.isfinite(result.x.dot(result.x)):
+    found = result.found and result.x is not None
+    return _read_solution(problem, np.asarray(result.x) if found else None, elapsed, solver)
+
+
+def solve_daqp(problem: StabilizerProblem) -> StabilizerSolution:
+    """Solve ``problem`` with DAQP, called directly.
+
+    qpsolvers' DAQP wrapper stacks the variable bounds over the inequality
+    bounds, builds an all-inequality ``sense`` array, then calls
+    ``daqp.solve(P, q, G, [ub; h], [lb; -1e30], sense)`` with DAQP's
+    default settings. The assembly already lays the bounds out that way
+    (:attr:`~zmpq.stabilizer.qp.StabilizerProblem.stacked_upper`), so this
+    makes the same call without the copies; the solution is the same to
+    the bit (``tests/test_solve.py``).
+    """
+    start = time.perf_counter()
+    try:
+        y, _, exitflag, _ = daqp.solve(
+            problem.P,
+            problem.q,
+            problem.G,
+            problem.stacked_upper,
+            problem.stacked_lower,
+            _inequality_sense(len(problem.stacked_upper)),
+        )
+    except (ValueError, ArithmeticError) as err:
+        return failed_solution(
+            len(problem.corners_in_world), time.perf_counter() - start, f"daqp error: {err}"
+        )
+    elapsed = time.perf_counter() - start
+    return _read_solution(problem, y if exitflag > 0 else None, elapsed, "daqp")
+
+
+@lru_cache(maxsize=8)
+def _inequality_sense(size: int) -> NDArray:
+    """DAQP's constraint types, all plain inequalities (DAQP reads it, never writes)."""
+    return np.zeros(size, dtype=np.intc)
+
+
+def _read_solution(
+    problem: StabilizerProblem, y: NDArray | None, elapsed: float, solver: str
+) -> StabilizerSolution:
+    """Physical variables and torques of the backend's ``y`` (``None``: not found)."""
+    if y is None or not math.isfinite(y.dot(y)):
         return failed_solution(
             len(problem.corners_in_world), elapsed, f"{solver} found no solution"
         )
-    y = np.asarray(result.x)
     x = problem.full_solution(y)
     tau = problem.torque_matrix.dot(y) + problem.torque_offset
     forces = x[problem.nv :].reshape(-1, 3)

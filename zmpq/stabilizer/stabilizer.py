@@ -80,7 +80,9 @@ class Stabilizer:
             return self._fallback(failed_solution(4 * len(stance), 0.0, f"singular stance: {err}"))
         self.last_problem = problem
         warm = self._previous_y if _same_size(self._previous_y, problem) else None
-        solution = solve_qp(problem, self.settings.solver, initvals=warm)
+        solution = solve_qp(
+            problem, self.settings.solver, initvals=warm, direct_daqp=self.settings.direct_daqp
+        )
         if not solution.found:
             return self._fallback(solution)
         self._previous_y = solution.y
