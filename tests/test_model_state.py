@@ -71,3 +71,34 @@ def test_mass_matrix_is_symmetric_and_matches_crba(talos: Biped, moving) -> None
     np.testing.assert_allclose(
         state.nonlinear_effects, pin.rnea(talos.model, talos.model.createData(), q, v, 0 * v)
     )
+
+
+def test_frame_and_com_terms_match_pinocchios_own_queries(talos: Biped, moving) -> None:
+    # the state derives them from one CRBA and one forward pass; Pinocchio computes each directly
+    q, v = moving
+    state = ModelState(talos)
+    state.update(q, v, ("left",))
+    model, data = talos.model, talos.model.createData()
+    pin.forwardKinematics(model, data, q, v, 0 * v)
+    pin.computeJointJacobians(model, data, q)
+    lwa = pin.LOCAL_WORLD_ALIGNED
+    trunk = model.getFrameId(talos.description.trunk_frame)
+    frames = {side: talos.sole_frame_ids[side] for side in ("left", "right")}
+    for side, frame_id in frames.items():
+        pin.updateFramePlacement(model, data, frame_id)
+        jacobian = pin.getFrameJacobian(model, data, frame_id, lwa)
+        np.testing.assert_allclose(state.sole_jacobians[side], jacobian, atol=1e-12)
+        velocity = pin.getFrameVelocity(model, data, frame_id, lwa).vector
+        np.testing.assert_allclose(state.sole_velocities[side], velocity, atol=1e-12)
+    pin.updateFramePlacement(model, data, trunk)
+    trunk_jacobian = pin.getFrameJacobian(model, data, trunk, lwa)[3:]
+    np.testing.assert_allclose(state.trunk_jacobian, trunk_jacobian, atol=1e-12)
+    trunk_velocity = pin.getFrameVelocity(model, data, trunk, lwa).angular
+    np.testing.assert_allclose(state.trunk_velocity, trunk_velocity, atol=1e-12)
+    np.testing.assert_allclose(state.trunk_rotation, data.oMf[trunk].rotation, atol=1e-15)
+    com = pin.centerOfMass(model, data, q, v, 0 * v)
+    np.testing.assert_allclose(state.com_in_world, com, atol=1e-12)
+    np.testing.assert_allclose(state.com_velocity, data.vcom[0], atol=1e-12)
+    np.testing.assert_allclose(state.com_drift, data.acom[0], atol=1e-10)
+    com_jacobian = pin.jacobianCenterOfMass(model, data, q)
+    np.testing.assert_allclose(state.com_jacobian, com_jacobian, atol=1e-12)

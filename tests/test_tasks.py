@@ -77,7 +77,7 @@ def test_swing_task_pulls_the_foot_to_its_reference(talos: Biped, state: ModelSt
     task = SwingFootTask(1.0, stiffness=400.0, damping=40.0)
     target = task.desired_acceleration(state, plan, 0, "left")
     np.testing.assert_allclose(target[:3], [0.0, 0.0, 400.0 * 0.05], atol=1e-9)
-    roll, pitch, yaw = pin.rpy.matrixToRpy(state.sole_placements["left"].rotation)
+    roll, pitch, yaw = pin.rpy.matrixToRpy(state.sole_rotations["left"])
     # small angles: the error is minus the tilt, plus the missing yaw
     np.testing.assert_allclose(
         target[3:], 400.0 * np.array([-roll, -pitch, 0.1 - yaw]), rtol=1e-2, atol=0.05

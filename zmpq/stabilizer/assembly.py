@@ -57,7 +57,7 @@ def eliminate(
         dynamics: Symmetric :math:`M` ``(nv, nv)``, :math:`h` ``(nv,)``, and
             the stacked corner Jacobians ``(3 * corners, nv)``.
         soles: Rotations, positions, Jacobians, drifts and velocities of both
-            soles (:class:`~zmpq.stabilizer.model_state.SoleStack`).
+            soles (:class:`~zmpq.stabilizer.model_state.FrameStack`).
         stance: Positions of the stance soles in those stacks.
         gains: Stance-sole stiffness (1/s^2) and damping (1/s).
         layout: Velocity indices of the dependent accelerations ``(6 + 6 s,)``,

@@ -25,11 +25,13 @@ CORNER_SIGNS = ((1, 1), (-1, 1), (-1, -1), (1, -1))
 class ModelState:
     """Dynamics, Jacobians and drifts of the controller's model at ``(q, v)``.
 
-    :meth:`update` runs Pinocchio's CRBA (mass matrix), the nonlinear
+    :meth:`update` runs Pinocchio's CRBA in the world convention (mass
+    matrix, and on the way the joint Jacobians and the CoM), the nonlinear
     effects, and one forward pass at zero acceleration whose accelerations
-    are the drifts :math:`\\dot{J}\\dot{q}` of every frame and of the CoM,
-    then the joint and CoM Jacobians from that pass. Tasks and the QP
-    read their inputs here, so the model is evaluated once per control tick.
+    are the drifts :math:`\\dot{J}\\dot{q}` of the frames. The frame
+    Jacobians and velocities, the CoM terms and the corner terms then follow
+    in one compiled call (:func:`kinematics`). Tasks and the QP read their
+    inputs here, so the model is evaluated once per control tick.
     Frame Jacobians are in the ``LOCAL_WORLD_ALIGNED`` frame (origin at the
     frame, axes of the world).
 
@@ -50,15 +52,15 @@ class ModelState:
         torque_limits: Joint torque bounds ``(12,)`` from the URDF, in N m.
         joint_lower_limits: Lower joint limits ``(12,)`` (module order), in rad.
         joint_upper_limits: Upper joint limits ``(12,)``, in rad.
-        sole_placements: ``transform_sole_to_world`` per side.
         sole_rotations: Sole-to-world rotation ``(3, 3)`` per side.
         sole_positions: Sole origin in the world ``(3,)`` per side, in m.
         sole_jacobians: ``(6, nv)`` per side.
         sole_drifts: Classical sole acceleration at zero joint acceleration ``(6,)``.
         sole_velocities: Sole spatial velocity ``(6,)`` in m/s and rad/s.
-        soles: The sole quantities stacked in the order of
-            :data:`~zmpq.description.SIDES` (the per-side entries above are
-            views of it).
+        frames: The frame quantities stacked: both soles in the order of
+            :data:`~zmpq.description.SIDES`, then the trunk.
+        soles: The soles' part of ``frames`` (the per-side entries above
+            are views of it).
         corner_jacobians: Stacked linear Jacobians ``(12, nv)`` of the four
             corners of each stance sole (world axes).
         corner_positions: Corner positions ``(4, 3)`` of each stance sole, in m.
@@ -90,21 +92,40 @@ class ModelState:
         self.joint_q_index = compact_index(list(biped.joint_q_indices))
         self.joint_v_index = compact_index(list(biped.joint_v_indices))
         self._zero = np.zeros(self.nv)
-        self._trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
-        self._sole_frames = [(side, biped.sole_frame_ids[side]) for side in SIDES]
+        self._gravity = self.model.gravity.linear.copy()  # [m/s^2]
+        trunk_id = int(self.model.getFrameId(biped.description.trunk_frame))
+        self._frame_ids = [biped.sole_frame_ids[side] for side in SIDES] + [trunk_id]
+        self._supports = np.array([self._support_columns(i) for i in self._frame_ids])
         self.torque_limits = self.model.effortLimit[6:].copy()
         self.joint_lower_limits = self.model.lowerPositionLimit[biped.joint_q_indices].copy()
         self.joint_upper_limits = self.model.upperPositionLimit[biped.joint_q_indices].copy()
-        self.soles = SoleStack.zeros(self.nv)
-        self.sole_placements: dict[str, pin.SE3] = {}
+        self.frames = FrameStack.zeros(self.nv, len(self._frame_ids))
+        self.soles = self.frames.first(len(SIDES))
         self.sole_rotations = _views(self.soles.rotations)
         self.sole_positions = _views(self.soles.positions)
         self.sole_jacobians = _views(self.soles.jacobians)
         self.sole_drifts = _views(self.soles.drifts)
         self.sole_velocities = _views(self.soles.velocities)
+        trunk = len(SIDES)
+        self.trunk_rotation = self.frames.rotations[trunk]
+        self.trunk_jacobian = self.frames.jacobians[trunk, 3:]
+        self.trunk_drift = self.frames.drifts[trunk, 3:]
+        self.trunk_velocity = self.frames.velocities[trunk, 3:]
+        self.com_jacobian = np.zeros((3, self.nv))
+        self.com_velocity = np.zeros(3)
+        self.com_drift = np.zeros(3)
         self.corner_jacobians: dict[str, NDArray] = {}
         self.corner_positions: dict[str, NDArray] = {}
         self.update(biped.reference_configuration(), np.zeros(self.nv), ("left", "right"))
+
+    def _support_columns(self, frame_id: int) -> NDArray:
+        """Which velocities move the frame: those of the joints from the root to its parent."""
+        columns = np.zeros(self.nv, dtype=np.bool_)
+        for joint in self.model.supports[self.model.frames[frame_id].parentJoint]:
+            if joint > 0:
+                start = self.model.joints[joint].idx_v
+                columns[start : start + self.model.joints[joint].nv] = True
+        return columns
 
     def update(self, q: NDArray, v: NDArray, stance: tuple[str, ...]) -> None:
         """Evaluate the model at configuration ``q`` and velocity ``v``.
@@ -114,43 +135,27 @@ class ModelState:
             v: Velocity ``(nv,)``.
             stance: Sides in contact, e.g. ``("left", "right")``.
         """
-        model, data = self.model, self.data
+        model, data, frames = self.model, self.data, self.frames
         self.q, self.v, self.stance = q, v, stance
-        pin.crba(model, data, q)
-        self.mass_matrix = data.M
-        symmetrize(self.mass_matrix)  # CRBA fills the upper triangle only
+        # world convention: the pass also leaves the joint Jacobians (world axes, about
+        # the origin) in data.J and the total composite inertia in data.oYcrb[0]
+        pin.crba(model, data, q, pin.Convention.WORLD)
         self.nonlinear_effects = pin.nonLinearEffects(model, data, q, v)
         pin.forwardKinematics(model, data, q, v, self._zero)  # accelerations are the drifts
-        pin.computeJointJacobians(model, data)
-        self.com_jacobian = pin.jacobianCenterOfMass(model, data, False)
-        self.com_in_world = pin.centerOfMass(model, data, pin.KinematicLevel.ACCELERATION, False)
-        self.com_velocity = data.vcom[0].copy()
-        self.com_drift = data.acom[0].copy()
-        self._update_soles()
-        self._update_corners(stance)
-        self.trunk_rotation = pin.updateFramePlacement(model, data, self._trunk_id).rotation
-        self.trunk_jacobian = pin.getFrameJacobian(model, data, self._trunk_id, LWA)[3:]
-        self.trunk_drift = pin.getFrameAcceleration(model, data, self._trunk_id, LWA).angular
-        self.trunk_velocity = pin.getFrameVelocity(model, data, self._trunk_id, LWA).angular
-
-    def _update_soles(self) -> None:
-        model, data, soles = self.model, self.data, self.soles
-        for i, (side, frame_id) in enumerate(self._sole_frames):
+        for i, frame_id in enumerate(self._frame_ids):
             placement = pin.updateFramePlacement(model, data, frame_id)
-            self.sole_placements[side] = placement
-            soles.rotations[i] = placement.rotation
-            soles.positions[i] = placement.translation
-            soles.jacobians[i] = pin.getFrameJacobian(model, data, frame_id, LWA)
-            soles.drifts[i] = pin.getFrameClassicalAcceleration(model, data, frame_id, LWA).vector
-            soles.velocities[i] = pin.getFrameVelocity(model, data, frame_id, LWA).vector
-
-    def _update_corners(self, stance: tuple[str, ...]) -> None:
-        self.contact_jacobian, self.contact_corners = corner_terms(
+            frames.rotations[i] = placement.rotation
+            frames.positions[i] = placement.translation
+            frames.drifts[i] = pin.getFrameClassicalAcceleration(model, data, frame_id, LWA).vector
+        self.mass_matrix = data.M
+        self.com_in_world = data.oYcrb[0].lever
+        self.contact_jacobian, self.contact_corners = kinematics(
+            (self.mass_matrix, self.nonlinear_effects, data.oMi[1].rotation, data.J, v),
+            (self.mass, self._gravity),
+            (frames.positions, frames.rotations, self._supports, self._corner_offsets),
             stance_indices(stance),
-            self.soles.rotations,
-            self.soles.positions,
-            self.soles.jacobians,
-            self._corner_offsets,
+            (frames.jacobians, frames.velocities, self.com_jacobian, self.com_velocity),
+            self.com_drift,
         )
         for i, side in enumerate(stance):
             self.corner_jacobians[side] = self.contact_jacobian[12 * i : 12 * i + 12]
@@ -158,15 +163,16 @@ class ModelState:
 
 
 @dataclass(frozen=True)
-class SoleStack:
-    """Per-sole quantities stacked in the order of :data:`~zmpq.description.SIDES`.
+class FrameStack:
+    """Per-frame quantities stacked: the soles in the order of
+    :data:`~zmpq.description.SIDES`, then (in :attr:`ModelState.frames`) the trunk.
 
     Attributes:
-        rotations: Sole-to-world rotations ``(2, 3, 3)``.
-        positions: Sole origins in the world ``(2, 3)``, in m.
-        jacobians: ``LOCAL_WORLD_ALIGNED`` Jacobians ``(2, 6, nv)``.
-        drifts: Classical accelerations at zero joint acceleration ``(2, 6)``.
-        velocities: Spatial velocities ``(2, 6)``, in m/s and rad/s.
+        rotations: Frame-to-world rotations ``(k, 3, 3)``.
+        positions: Frame origins in the world ``(k, 3)``, in m.
+        jacobians: ``LOCAL_WORLD_ALIGNED`` Jacobians ``(k, 6, nv)``.
+        drifts: Classical accelerations at zero joint acceleration ``(k, 6)``.
+        velocities: Spatial velocities ``(k, 6)``, in m/s and rad/s.
     """
 
     rotations: NDArray
@@ -176,15 +182,24 @@ class SoleStack:
     velocities: NDArray
 
     @classmethod
-    def zeros(cls, nv: int) -> SoleStack:
-        """Zero-filled stacks for a model with ``nv`` velocities."""
-        sides = len(SIDES)
+    def zeros(cls, nv: int, frames: int = len(SIDES)) -> FrameStack:
+        """Zero-filled stacks of ``frames`` frames for a model with ``nv`` velocities."""
         return cls(
-            np.zeros((sides, 3, 3)),
-            np.zeros((sides, 3)),
-            np.zeros((sides, 6, nv)),
-            np.zeros((sides, 6)),
-            np.zeros((sides, 6)),
+            np.zeros((frames, 3, 3)),
+            np.zeros((frames, 3)),
+            np.zeros((frames, 6, nv)),
+            np.zeros((frames, 6)),
+            np.zeros((frames, 6)),
+        )
+
+    def first(self, count: int) -> FrameStack:
+        """The stacks of the first ``count`` frames (views, not copies)."""
+        return FrameStack(
+            self.rotations[:count],
+            self.positions[:count],
+            self.jacobians[:count],
+            self.drifts[:count],
+            self.velocities[:count],
         )
 
 
@@ -239,6 +254,79 @@ def corner_terms(
             rows[1] = linear[1] - r[2] * angular[0] + r[0] * angular[2]
             rows[2] = linear[2] - r[0] * angular[1] + r[1] * angular[0]
     return contact_jacobian, corners
+
+
+@njit(cache=True)
+def kinematics(
+    dynamics: tuple[NDArray, NDArray, NDArray, NDArray, NDArray],
+    body: tuple[float, NDArray],
+    frames: tuple[NDArray, NDArray, NDArray, NDArray],
+    stance: NDArray,
+    out: tuple[NDArray, NDArray, NDArray, NDArray],
+    com_drift: NDArray,
+) -> tuple[NDArray, NDArray]:
+    r"""The tick's kinematic quantities from one CRBA and one forward pass, in one call.
+
+    Symmetrizes the mass matrix in place; writes the frames' Jacobians and
+    velocities (:func:`frame_jacobians`) and the CoM Jacobian, velocity and
+    drift into ``out`` and ``com_drift``. The CoM terms follow from the base
+    rows of the dynamics: the floating base's first three velocities are its
+    linear velocity in its own axes :math:`R_b`, so the top rows of
+    :math:`M` are the linear momentum :math:`m \dot c = R_b M_{0:3} v` and
+    those of :math:`h` its rate at zero acceleration,
+    :math:`m (\ddot c - g) = R_b h_{0:3}`.
+
+    Args:
+        dynamics: Mass matrix (upper triangle filled), nonlinear effects,
+            base-to-world rotation :math:`R_b`, the joints' Jacobians (world
+            axes, about the world origin) ``(6, nv)``, velocity ``(nv,)``.
+        body: Mass (kg) and gravity ``(3,)`` (m/s^2).
+        frames: Frame origins ``(k, 3)`` and rotations ``(k, 3, 3)``, which
+            velocities move each frame ``(k, nv)``, corner offsets ``(4, 3)``.
+        stance: Positions of the stance soles among the frames.
+        out: Frame Jacobians ``(k, 6, nv)`` and velocities ``(k, 6)``, CoM
+            Jacobian ``(3, nv)`` and velocity ``(3,)``, written in place.
+        com_drift: CoM acceleration at zero joint acceleration ``(3,)``, written.
+
+    Returns:
+        The stance soles' corner Jacobians and corners (:func:`corner_terms`).
+    """
+    mass_matrix, nonlinear_effects, base_rotation, joint_jacobians, v = dynamics
+    mass, gravity = body
+    origins, rotations, supports, offsets = frames
+    jacobians, velocities, com_jacobian, com_velocity = out
+    symmetrize(mass_matrix)
+    frame_jacobians(joint_jacobians, origins, supports, jacobians)
+    for f in range(jacobians.shape[0]):
+        velocities[f] = jacobians[f] @ v
+    com_jacobian[:] = base_rotation @ np.ascontiguousarray(mass_matrix[:3]) / mass
+    com_velocity[:] = com_jacobian @ v
+    com_drift[:] = base_rotation @ nonlinear_effects[:3] / mass + gravity
+    return corner_terms(stance, rotations, origins, jacobians, offsets)
+
+
+@njit(cache=True)
+def frame_jacobians(
+    joint_jacobians: NDArray, origins: NDArray, supports: NDArray, jacobians: NDArray
+) -> None:
+    r"""``LOCAL_WORLD_ALIGNED`` frame Jacobians from the joints' world Jacobian, in place.
+
+    A column of the world Jacobian is the motion of the world origin
+    :math:`(v_O, \omega)`; at a frame origin :math:`p` it is :math:`v_O +
+    \omega \times p`. Columns of velocities that do not move the frame
+    (``supports[f]`` false) are zero.
+    """
+    for f in range(origins.shape[0]):
+        p = origins[f]
+        for j in range(joint_jacobians.shape[1]):
+            column = joint_jacobians[:, j]
+            if not supports[f, j]:
+                jacobians[f, :, j] = 0.0
+                continue
+            jacobians[f, 0, j] = column[0] + column[4] * p[2] - column[5] * p[1]
+            jacobians[f, 1, j] = column[1] + column[5] * p[0] - column[3] * p[2]
+            jacobians[f, 2, j] = column[2] + column[3] * p[1] - column[4] * p[0]
+            jacobians[f, 3:, j] = column[3:]
 
 
 def compact_index(indices: list[int]) -> Index:
