@@ -196,3 +196,16 @@ def test_errors_share_a_base() -> None:
         InvalidInputError,
     ):
         assert issubclass(error, ZmpqError)
+
+
+def test_legs_listed_in_the_wrong_order_are_rejected(tmp_path: Path) -> None:
+    # swap the first hip joints: the left leg's list then holds a right-leg joint
+    text = copy_description(tmp_path).read_text()
+    text = text.replace('"leg_left_1_joint"', '"@"').replace(
+        '"leg_right_1_joint"', '"leg_left_1_joint"'
+    )
+    (tmp_path / "robot.toml").write_text(text.replace('"@"', '"leg_right_1_joint"'))
+    with pytest.raises(
+        RobotDescriptionError, match="'leg_right_1_joint' is listed for the left leg"
+    ):
+        Biped.load(tmp_path / "robot.toml")

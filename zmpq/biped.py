@@ -50,6 +50,7 @@ class Biped:
         self.sole_frame_ids = {
             side: _ensure_sole_frame(self.model, description, side) for side in SIDES
         }
+        _check_leg_sides(self.model, description, self.sole_frame_ids)
         self.data = self.model.createData()
         self._q_reference = self._on_ground(self._reduced_posture(full_model, q_full))
         self.joint_q_indices = np.array(
@@ -289,6 +290,22 @@ def _locked_joints(model: pin.Model, description: RobotDescription) -> list[int]
     if len(set(leg_ids)) != len(leg_ids):
         raise JointCountError(description.source, len(set(leg_ids)), "repeated joints")
     return [j for j in range(2, model.njoints) if j not in leg_ids]
+
+
+def _check_leg_sides(
+    model: pin.Model, description: RobotDescription, sole_frame_ids: dict[str, int]
+) -> None:
+    """Every joint listed for a leg moves that leg's sole (the QP splits the legs by it)."""
+    for joint in description.joints:
+        frame_id = sole_frame_ids[joint.side]
+        ancestors = model.supports[model.frames[frame_id].parentJoint]
+        if model.getJointId(joint.name) not in ancestors:
+            raise RobotDescriptionError(
+                description.source,
+                f"joint {joint.name!r} is listed for the {joint.side} leg (module order: six "
+                f"left-leg joints, then six right) but does not move the {joint.side} sole "
+                f"{model.frames[frame_id].name!r}",
+            )
 
 
 def _ensure_sole_frame(model: pin.Model, description: RobotDescription, side: str) -> int:

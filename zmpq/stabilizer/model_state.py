@@ -21,6 +21,12 @@ LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 CORNER_SIGNS = ((1, 1), (-1, 1), (-1, -1), (1, -1))
 """Sole corners as signs of (x, y), counter-clockwise from front-left."""
 
+CORNERS_PER_SOLE = len(CORNER_SIGNS)
+"""Points of a stance sole where the QP applies contact forces."""
+
+FORCES_PER_SOLE = 3 * CORNERS_PER_SOLE
+"""Contact-force variables of one stance sole: a 3-vector per corner."""
+
 
 class ModelState:
     """Dynamics, Jacobians and drifts of the controller's model at ``(q, v)``.
@@ -158,8 +164,9 @@ class ModelState:
             self.com_drift,
         )
         for i, side in enumerate(stance):
-            self.corner_jacobians[side] = self.contact_jacobian[12 * i : 12 * i + 12]
-            self.corner_positions[side] = self.contact_corners[4 * i : 4 * i + 4]
+            forces, corners = FORCES_PER_SOLE * i, CORNERS_PER_SOLE * i
+            self.corner_jacobians[side] = self.contact_jacobian[forces : forces + FORCES_PER_SOLE]
+            self.corner_positions[side] = self.contact_corners[corners : corners + CORNERS_PER_SOLE]
 
 
 @dataclass(frozen=True)
@@ -241,15 +248,16 @@ def corner_terms(
         offsets: Corner offsets :math:`o_k` in the sole frame ``(4, 3)``, in m.
     """
     soles, nv = stance.shape[0], jacobians.shape[2]
-    contact_jacobian = np.empty((12 * soles, nv))
-    corners = np.empty((4 * soles, 3))
+    contact_jacobian = np.empty((FORCES_PER_SOLE * soles, nv))
+    corners = np.empty((CORNERS_PER_SOLE * soles, 3))
     for s in range(soles):
         side = stance[s]
         linear, angular = jacobians[side, :3], jacobians[side, 3:]
-        for k in range(4):
+        for k in range(CORNERS_PER_SOLE):
             r = rotations[side] @ offsets[k]  # [m] world axes
-            corners[4 * s + k] = positions[side] + r
-            rows = contact_jacobian[12 * s + 3 * k : 12 * s + 3 * k + 3]
+            corners[CORNERS_PER_SOLE * s + k] = positions[side] + r
+            start = FORCES_PER_SOLE * s + 3 * k
+            rows = contact_jacobian[start : start + 3]
             rows[0] = linear[0] - r[1] * angular[2] + r[2] * angular[1]
             rows[1] = linear[1] - r[2] * angular[0] + r[0] * angular[2]
             rows[2] = linear[2] - r[0] * angular[1] + r[1] * angular[0]

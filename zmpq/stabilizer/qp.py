@@ -69,7 +69,7 @@ from numpy.typing import NDArray
 
 from zmpq.description import SIDES
 from zmpq.stabilizer import assembly
-from zmpq.stabilizer.model_state import ModelState, stance_indices
+from zmpq.stabilizer.model_state import CORNERS_PER_SOLE, ModelState, stance_indices
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.tasks.task import Task
 from zmpq.walk_plan import WalkPlan
@@ -82,8 +82,6 @@ NO_BOUND = 1e30
 
 REGULARIZATION = 1e-8
 """Tikhonov weight on every QP variable, keeping the Hessian positive definite."""
-
-CORNERS_PER_SOLE = 4
 
 
 class StabilizerProblem(qpsolvers.Problem):

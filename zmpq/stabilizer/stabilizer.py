@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from zmpq.biped import Biped
 from zmpq.stabilizer.gait_offsets import GaitOffsets
-from zmpq.stabilizer.model_state import ModelState
+from zmpq.stabilizer.model_state import CORNERS_PER_SOLE, ModelState
 from zmpq.stabilizer.qp import StabilizerProblem, build_qp
 from zmpq.stabilizer.settings import StabilizerSettings
 from zmpq.stabilizer.solve import StabilizerSolution, check_solver, failed_solution, solve_qp
@@ -77,7 +77,9 @@ class Stabilizer:
             problem = build_qp(self.state, self.tasks, plan, tick, self.settings)
         except np.linalg.LinAlgError as err:
             self.last_problem = None
-            return self._fallback(failed_solution(4 * len(stance), 0.0, f"singular stance: {err}"))
+            return self._fallback(
+                failed_solution(CORNERS_PER_SOLE * len(stance), 0.0, f"singular stance: {err}")
+            )
         self.last_problem = problem
         warm = self._previous_y if _same_size(self._previous_y, problem) else None
         solution = solve_qp(

@@ -7,7 +7,7 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from zmpq.stabilizer.model_state import ModelState
+from zmpq.stabilizer.model_state import CORNERS_PER_SOLE, ModelState
 from zmpq.stabilizer.tasks.task import Block, Task
 from zmpq.walk_plan import WalkPlan
 from zmpq.zmp import GRAVITY
@@ -38,7 +38,7 @@ class ForceRegularizationTask(Task):
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(I, f°)`` over the ``12 * len(stance)`` force variables."""
-        corners = 4 * len(state.stance)
+        corners = CORNERS_PER_SOLE * len(state.stance)
         if corners not in self._cache:
             target = np.zeros((corners, 3))
             if corners:
