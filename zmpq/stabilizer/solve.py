@@ -1,4 +1,4 @@
-"""Solve a stabilizer QP with a qpsolvers backend and read the torques."""
+"""Solve a stabilizer QP with a qpsolvers backend (DAQP called directly) and read the torques."""
 
 from __future__ import annotations
 
