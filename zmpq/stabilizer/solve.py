@@ -81,8 +81,9 @@ def solve_qp(
             previous solution), passed to the backends of :data:`WARM_STARTED`.
         direct_daqp: For ``"daqp"``, call ``daqp.solve`` directly on the
             problem's stacked bounds instead of through
-            ``qpsolvers.solve_problem`` (same call, same solution, about 10 us
-            less per tick); see :func:`solve_daqp`.
+            ``qpsolvers.solve_problem`` (same call, same solution, measured
+            about 30 us less per tick in ``bench/bench_stabilizer.py``); see
+            :func:`solve_daqp`.
 
     Raises:
         UnknownChoiceError: ``solver`` is not an installed backend.
@@ -116,7 +117,7 @@ def solve_daqp(problem: StabilizerProblem) -> StabilizerSolution:
     default settings. The assembly already lays the bounds out that way
     (:attr:`~zmpq.stabilizer.qp.StabilizerProblem.stacked_upper`), so this
     makes the same call without the copies; the solution is the same to
-    the bit (``tests/test_solve.py``).
+    the bit (``tests/test_qp.py``).
     """
     start = time.perf_counter()
     try:
