@@ -25,7 +25,9 @@ import qpsolvers
 from zmpq.biped import Biped
 from zmpq.pattern import plan_walk
 from zmpq.simulation import simulate
+from zmpq.stabilizer.qp import build_qp, task_rows
 from zmpq.stabilizer.settings import StabilizerSettings
+from zmpq.stabilizer.solve import solve_qp
 from zmpq.stabilizer.stabilizer import Stabilizer
 from zmpq.walk_plan import WalkPlan
 
@@ -67,6 +69,37 @@ CANDIDATES = {
 }
 """What is replayed: the default (DAQP called directly), DAQP through
 qpsolvers' wrapper, and every other installed qpsolvers backend."""
+
+
+def phases(biped: Biped, plan: WalkPlan, log) -> np.ndarray:
+    """Median wall time (us) of the default tick's phases over the logged states.
+
+    Columns: model update, task rows alone (timed in an extra call, as the
+    QP build computes them again), QP build (task rows included), solve, and
+    the backend call within the solve.
+    """
+    stabilizer = Stabilizer(biped)
+    state, settings = stabilizer.state, stabilizer.settings
+    qs = np.ascontiguousarray(log[[f"q_{i}" for i in range(biped.nq)]].to_numpy())
+    vs = np.ascontiguousarray(log[[f"v_{i}" for i in range(biped.nv)]].to_numpy())
+    stances = [tuple(s.split("+")) if s != "none" else () for s in log["stance"]]
+    times = np.zeros((len(log), 5))
+    gc.collect()
+    gc.disable()
+    for tick in range(len(log)):
+        start = time.perf_counter_ns()
+        state.update(qs[tick], vs[tick], stances[tick])
+        updated = time.perf_counter_ns()
+        task_rows(state, stabilizer.tasks, plan, tick)
+        rows = time.perf_counter_ns()
+        problem = build_qp(state, stabilizer.tasks, plan, tick, settings)
+        built = time.perf_counter_ns()
+        solution = solve_qp(problem, settings.solver)
+        solved = time.perf_counter_ns()
+        times[tick, :4] = np.diff([start, updated, rows, built, solved]) / 1e3
+        times[tick, 4] = solution.solve_time * 1e6
+    gc.enable()
+    return np.median(times, axis=0)
 
 
 def verdict(value: float, limit: float, below: bool = True) -> str:
@@ -115,6 +148,11 @@ def main() -> None:
                 f", CPU {verdict(row[2], TARGET_MEDIAN_US)}/{verdict(row[3], TARGET_P99_US)}"
             )
         print(text)
+    update, rows, build, solve, backend = phases(biped, plan, result.log)
+    print(
+        f"{default} tick by phase, median us: model update {update:.0f}, QP build {build:.0f} "
+        f"(task rows {rows:.0f}), solve {solve:.0f} (backend {backend:.0f})"
+    )
     wall_rtf = summary["real_time_factor"]
     cpu_rtf = simulated / cpu_seconds
     print(

@@ -209,3 +209,10 @@ def test_legs_listed_in_the_wrong_order_are_rejected(tmp_path: Path) -> None:
         RobotDescriptionError, match="'leg_right_1_joint' is listed for the left leg"
     ):
         Biped.load(tmp_path / "robot.toml")
+
+
+def test_a_joint_moving_both_soles_is_not_a_leg_joint(tmp_path: Path) -> None:
+    # the torso joint sits above both hips: it moves both soles
+    path = copy_description(tmp_path, ('"leg_left_1_joint"', '"torso_1_joint"'))
+    with pytest.raises(RobotDescriptionError, match="'torso_1_joint' is listed for the left leg"):
+        Biped.load(path)

@@ -177,7 +177,7 @@ def test_direct_daqp_gives_the_qpsolvers_solution_to_the_bit(talos: Biped, stanc
     for seed in range(8):
         problem = solved(talos, seed, stance)[3]
         upper_before = problem.stacked_upper.copy()
-        direct = solve_qp(problem, "daqp")
+        direct = solve.solve_daqp(problem)
         through = solve_qp(problem, "daqp", direct_daqp=False)
         assert direct.found and through.found
         np.testing.assert_array_equal(direct.y, through.y)
@@ -196,3 +196,15 @@ def test_stacked_bounds_are_the_problems_bounds(talos: Biped) -> None:
     assert (problem.stacked_lower[n:] == -1e30).all() and len(problem.stacked_lower) == n + len(
         problem.h
     )
+
+
+def test_the_default_daqp_path_does_not_go_through_qpsolvers(talos: Biped, monkeypatch) -> None:
+    problem = solved(talos, 4, ("left", "right"))[3]
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("qpsolvers.solve_problem called")
+
+    monkeypatch.setattr("qpsolvers.solve_problem", refuse)
+    assert solve_qp(problem, "daqp").found
+    with pytest.raises(AssertionError, match="solve_problem called"):
+        solve_qp(problem, "daqp", direct_daqp=False)

@@ -295,16 +295,20 @@ def _locked_joints(model: pin.Model, description: RobotDescription) -> list[int]
 def _check_leg_sides(
     model: pin.Model, description: RobotDescription, sole_frame_ids: dict[str, int]
 ) -> None:
-    """Every joint listed for a leg moves that leg's sole (the QP splits the legs by it)."""
+    """Each joint listed for a leg moves that sole and not the other (the QP splits by it)."""
+    moves = {
+        side: set(model.supports[model.frames[frame_id].parentJoint])
+        for side, frame_id in sole_frame_ids.items()
+    }
     for joint in description.joints:
-        frame_id = sole_frame_ids[joint.side]
-        ancestors = model.supports[model.frames[frame_id].parentJoint]
-        if model.getJointId(joint.name) not in ancestors:
+        joint_id = model.getJointId(joint.name)
+        other = SIDES[1 - SIDES.index(joint.side)]
+        if joint_id not in moves[joint.side] or joint_id in moves[other]:
             raise RobotDescriptionError(
                 description.source,
                 f"joint {joint.name!r} is listed for the {joint.side} leg (module order: six "
                 f"left-leg joints, then six right) but does not move the {joint.side} sole "
-                f"{model.frames[frame_id].name!r}",
+                "alone",
             )
 
 

@@ -74,7 +74,7 @@ def simulate(
     ``qp_solve_time_s`` (backend), ``tick_time_s`` (model update + QP build +
     solve).
 
-    Summary keys: robot, solver, ticks, duration_s, distance_walked_m, fell,
+    Summary keys: robot, solver, direct_daqp, ticks, duration_s, distance_walked_m, fell,
     fall_reason, fall_time_s, min_margin_commanded_m, min_margin_measured_m,
     qp_time_median_s, qp_time_p99_s, tick_time_median_s, tick_time_p99_s,
     qp_failures, wall_time_s, cpu_time_s (process CPU time of the loop),
@@ -275,6 +275,7 @@ def _summary(
     return {
         "robot": biped.name,
         "solver": stabilizer.settings.solver,
+        "direct_daqp": stabilizer.settings.direct_daqp,
         "ticks": len(log),
         "duration_s": duration,
         "distance_walked_m": float(np.linalg.norm(com[-1] - com[0])),

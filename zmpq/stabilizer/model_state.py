@@ -45,6 +45,11 @@ class ModelState:
     the sole edges, are the points where the QP applies its contact forces;
     their Jacobians follow from the sole Jacobian.
 
+    The arrays below belong to the state: :meth:`update` overwrites them in
+    place (or replaces them), so copy what must outlive the tick. The root
+    joint is the biped's free flyer (velocities 0 to 5), and gravity is the
+    model's at construction.
+
     Attributes:
         biped: The controller's robot model.
         stance: Sides whose soles are in contact this tick.
@@ -117,6 +122,7 @@ class ModelState:
         self.trunk_jacobian = self.frames.jacobians[trunk, 3:]
         self.trunk_drift = self.frames.drifts[trunk, 3:]
         self.trunk_velocity = self.frames.velocities[trunk, 3:]
+        self.com_in_world = np.zeros(3)
         self.com_jacobian = np.zeros((3, self.nv))
         self.com_velocity = np.zeros(3)
         self.com_drift = np.zeros(3)
@@ -154,10 +160,11 @@ class ModelState:
             frames.positions[i] = placement.translation
             frames.drifts[i] = pin.getFrameClassicalAcceleration(model, data, frame_id, LWA).vector
         self.mass_matrix = data.M
-        self.com_in_world = data.oYcrb[0].lever
+        composite = data.oYcrb[0]  # the whole robot's inertia, world frame
+        self.com_in_world[:] = composite.lever
         self.contact_jacobian, self.contact_corners = kinematics(
             (self.mass_matrix, self.nonlinear_effects, data.oMi[1].rotation, data.J, v),
-            (self.mass, self._gravity),
+            (composite.mass, self._gravity),
             (frames.positions, frames.rotations, self._supports, self._corner_offsets),
             stance_indices(stance),
             (frames.jacobians, frames.velocities, self.com_jacobian, self.com_velocity),
@@ -241,10 +248,11 @@ def corner_terms(
     is :math:`J_{s,lin} - [r_k]_\times J_{s,ang}`.
 
     Args:
-        stance: Positions of the stance soles in the stacks below.
-        rotations: Sole-to-world rotations ``(2, 3, 3)``.
-        positions: Sole origins ``(2, 3)``, in m.
-        jacobians: Sole Jacobians ``(2, 6, nv)`` (world axes).
+        stance: Positions of the stance soles in the stacks below (only
+            those rows are read).
+        rotations: Frame-to-world rotations ``(k, 3, 3)``.
+        positions: Frame origins ``(k, 3)``, in m.
+        jacobians: Frame Jacobians ``(k, 6, nv)`` (world axes).
         offsets: Corner offsets :math:`o_k` in the sole frame ``(4, 3)``, in m.
     """
     soles, nv = stance.shape[0], jacobians.shape[2]

@@ -80,6 +80,9 @@ UNBOUNDED = 1e6
 NO_BOUND = 1e30
 """DAQP's "no bound" (what qpsolvers passes it below ``G y``)."""
 
+PYRAMID_FACES = 4
+"""Rows of the linearised friction cone at each corner."""
+
 REGULARIZATION = 1e-8
 """Tikhonov weight on every QP variable, keeping the Hessian positive definite."""
 
@@ -104,6 +107,9 @@ class StabilizerProblem(qpsolvers.Problem):
         stacked_lower: ``[lb; -1e30]``, the lower bounds of ``y`` then of
             ``G y`` (none), as DAQP takes them.
         stacked_upper: ``[ub; h]`` (``ub`` and ``h`` are views of it).
+
+    DAQP, called directly, reads the stacked bounds: change ``h``, ``lb`` or
+    ``ub`` in place, not by assigning new arrays.
     """
 
     def __init__(
@@ -325,8 +331,9 @@ def qp_layout(
     full_matrix = np.zeros((nv + 3 * corners, n + 1))  # [S | x0]
     full_matrix[free, np.arange(n_free)] = 1.0
     full_matrix[nv:, n_free:n] = np.eye(3 * corners)
-    inequalities = np.zeros((24 + 4 * corners + 2 * (len(dependent) - 6), n))
-    friction = inequalities[24 : 24 + 4 * corners, n_free:].reshape(corners, 4, corners, 3)
+    faces = PYRAMID_FACES * corners
+    inequalities = np.zeros((24 + faces + 2 * (len(dependent) - 6), n))
+    friction = inequalities[24 : 24 + faces, n_free:].reshape(corners, PYRAMID_FACES, corners, 3)
     friction[np.arange(corners), :, np.arange(corners)] = _pyramid(mu)
     rows = len(inequalities)
     lower = np.concatenate([np.full(n, -UNBOUNDED), np.full(rows, -NO_BOUND)])
