@@ -18,6 +18,7 @@ from zmpq.stabilizer.tasks import (
     SwingFootTask,
     TrunkOrientationTask,
 )
+from zmpq.stabilizer.tasks.rotation import rotation_vector, yaw_error
 from zmpq.walk_plan import FootTrajectory, WalkPlan
 from zmpq.zmp import GRAVITY, cart_table_zmp
 
@@ -136,3 +137,29 @@ def test_force_regularization_shares_the_weight(talos: Biped, state: ModelState,
 def test_task_weight_must_be_positive() -> None:
     with pytest.raises(InvalidParameterError, match="`weight` must be a finite number > 0"):
         ForceRegularizationTask(-1.0)
+
+
+@pytest.mark.parametrize("angle", [0.0, 1e-9, 1e-5, 0.3, 2.0, np.pi - 1e-3, np.pi - 1e-6, np.pi])
+def test_rotation_vector_is_pinocchios_log3(angle: float) -> None:
+    rng = np.random.default_rng(int(angle * 1e3))
+    for _ in range(20):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        rotation = pin.exp3(angle * axis)
+        expected = pin.log3(rotation)
+        got = rotation_vector(rotation)
+        if angle > np.pi - 1e-3:  # log is +-pi a there: both signs are the same rotation
+            np.testing.assert_allclose(pin.exp3(got), rotation, atol=1e-9)
+            assert np.linalg.norm(got) == pytest.approx(np.linalg.norm(expected), abs=1e-9)
+        else:
+            np.testing.assert_allclose(got, expected, atol=1e-12)
+
+
+def test_yaw_error_rotates_onto_the_yawed_frame() -> None:
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        rotation = pin.exp3(rng.normal(0.0, 0.5, 3))
+        yaw = rng.uniform(-np.pi, np.pi)
+        target = pin.utils.rpyToMatrix(0.0, 0.0, yaw)
+        error = yaw_error(yaw, rotation)
+        np.testing.assert_allclose(pin.exp3(error) @ rotation, target, atol=1e-12)

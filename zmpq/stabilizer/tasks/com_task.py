@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from zmpq.stabilizer.model_state import ModelState
@@ -56,7 +57,6 @@ class CoMTask(Task):
         self.height_stiffness = height_stiffness
         self.height_damping = height_damping
         self.target_offset = np.zeros(3)
-        self._gains: tuple[tuple[float, ...], NDArray, NDArray] = ((), np.zeros(3), np.zeros(3))
 
     def desired_acceleration(self, state: ModelState, plan: WalkPlan, tick: int) -> NDArray:
         """The CoM acceleration target :math:`\\ddot c^*`, in m/s^2.
@@ -64,28 +64,45 @@ class CoMTask(Task):
         Expanding the DCM law gives a PD on the CoM with gains
         :math:`k \\omega` (1/s^2) and :math:`\\omega + k` (1/s) horizontally.
         """
-        c_ref = plan.com_position[tick] + self.target_offset
-        stiffness, damping = self.gains(float(c_ref[2]))
-        position_error = state.com_in_world - c_ref  # [m]
-        velocity_error = state.com_velocity - plan.com_velocity[tick]  # [m/s]
-        return plan.com_acceleration[tick] - stiffness * position_error - damping * velocity_error
-
-    def gains(self, height: float) -> tuple[NDArray, NDArray]:
-        """Stiffness (1/s^2) and damping (1/s) per axis for a CoM at ``height`` (m).
-
-        The pair is kept while the height and the gains stay the same (a walk
-        at constant height evaluates :math:`\\omega` once).
-        """
-        key = (height, self.dcm_gain, self.height_stiffness, self.height_damping)
-        if key != self._gains[0]:
-            omega = math.sqrt(GRAVITY / height)  # [1/s]
-            k = self.dcm_gain
-            stiffness = np.array([k * omega, k * omega, self.height_stiffness])  # [1/s^2]
-            damping = np.array([omega + k, omega + k, self.height_damping])  # [1/s]
-            self._gains = (key, stiffness, damping)
-        return self._gains[1], self._gains[2]
+        return com_target(
+            (plan.com_position[tick], plan.com_velocity[tick], plan.com_acceleration[tick]),
+            self.target_offset,
+            (state.com_in_world, state.com_velocity),
+            (self.dcm_gain, self.height_stiffness, self.height_damping),
+        )
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(J_com, c_ddot* - J_com_dot v)``, see the class docstring."""
         target = self.desired_acceleration(state, plan, tick)
-        return state.com_jacobian, target - state.com_drift
+        target -= state.com_drift
+        return state.com_jacobian, target
+
+
+@njit(cache=True)
+def com_target(
+    reference: tuple[NDArray, NDArray, NDArray],
+    offset: NDArray,
+    com: tuple[NDArray, NDArray],
+    gains: tuple[float, float, float],
+) -> NDArray:
+    """The target of :class:`CoMTask`, ``(3,)`` in m/s^2, in one compiled call.
+
+    Args:
+        reference: Planned CoM position (m), velocity (m/s) and acceleration (m/s^2).
+        offset: Added to the planned position, in m.
+        com: CoM position (m) and velocity (m/s) of the model.
+        gains: DCM gain :math:`k` (1/s), height stiffness (1/s^2) and damping (1/s).
+    """
+    position, velocity, acceleration = reference
+    dcm_gain, height_stiffness, height_damping = gains
+    omega = math.sqrt(GRAVITY / (position[2] + offset[2]))  # [1/s], at the planned height
+    stiffness = np.array([dcm_gain * omega, dcm_gain * omega, height_stiffness])  # [1/s^2]
+    damping = np.array([omega + dcm_gain, omega + dcm_gain, height_damping])  # [1/s]
+    target = np.empty(3)
+    for i in range(3):
+        target[i] = (
+            acceleration[i]
+            - stiffness[i] * (com[0][i] - position[i] - offset[i])
+            - damping[i] * (com[1][i] - velocity[i])
+        )
+    return target

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from zmpq.stabilizer.model_state import ModelState
-from zmpq.stabilizer.tasks.rotation import rotation_error_in_world, yaw_rotation
+from zmpq.stabilizer.tasks.rotation import yaw_error
 from zmpq.stabilizer.tasks.task import Task
 from zmpq.walk_plan import WalkPlan
 
@@ -48,21 +51,14 @@ class SwingFootTask(Task):
     ) -> NDArray:
         """Desired spatial acceleration ``(6,)`` of a swing sole (world axes)."""
         foot = plan.foot(side)
-        velocity = state.sole_velocities[side]
-        target = np.empty(6)
-        target[:3] = (
-            foot.acceleration[tick]
-            + self.stiffness * (foot.position[tick] - state.sole_positions[side])
-            + self.damping * (foot.velocity[tick] - velocity[:3])
+        late = side in plan.support_sides(tick)  # late touchdown: keep descending
+        return swing_target(
+            (foot.acceleration[tick], foot.position[tick], foot.velocity[tick]),
+            (foot.yaw[tick], foot.yaw_rate[tick]),
+            (state.sole_positions[side], state.sole_velocities[side], state.sole_rotations[side]),
+            (self.stiffness, self.damping),
+            -self.landing_speed if late else math.nan,
         )
-        if side in plan.support_sides(tick):  # late touchdown: keep descending
-            target[2] = self.damping * (-self.landing_speed - velocity[2])
-        rotation_error = rotation_error_in_world(
-            yaw_rotation(foot.yaw[tick]), state.sole_rotations[side]
-        )
-        target[3:] = self.stiffness * rotation_error - self.damping * velocity[3:]
-        target[5] += self.damping * foot.yaw_rate[tick]
-        return target
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """Stacked rows of the soles not in ``state.stance`` (none if both)."""
@@ -76,3 +72,40 @@ class SwingFootTask(Task):
         if len(swing) == 1:
             return state.sole_jacobians[swing[0]], targets[0]
         return np.vstack([state.sole_jacobians[side] for side in swing]), np.concatenate(targets)
+
+
+@njit(cache=True)
+def swing_target(
+    reference: tuple[NDArray, NDArray, NDArray],
+    yaw: tuple[float, float],
+    sole: tuple[NDArray, NDArray, NDArray],
+    gains: tuple[float, float],
+    landing_velocity: float,
+) -> NDArray:
+    """The target of :class:`SwingFootTask` for one sole, ``(6,)``, in one compiled call.
+
+    Args:
+        reference: Planned acceleration (m/s^2), position (m) and velocity (m/s).
+        yaw: Planned yaw (rad) and yaw rate (rad/s).
+        sole: Sole position (m), spatial velocity ``(6,)`` and rotation ``(3, 3)``.
+        gains: :math:`K_p` (1/s^2) and :math:`K_d` (1/s).
+        landing_velocity: Vertical velocity to descend at (m/s, negative)
+            when the foot is late, NaN otherwise.
+    """
+    acceleration, position, velocity = reference
+    sole_position, sole_velocity, rotation = sole
+    stiffness, damping = gains
+    target = np.empty(6)
+    for i in range(3):
+        target[i] = (
+            acceleration[i]
+            + stiffness * (position[i] - sole_position[i])
+            + damping * (velocity[i] - sole_velocity[i])
+        )
+    if not math.isnan(landing_velocity):
+        target[2] = damping * (landing_velocity - sole_velocity[2])
+    error = yaw_error(yaw[0], rotation)
+    for i in range(3):
+        target[3 + i] = stiffness * error[i] - damping * sole_velocity[3 + i]
+    target[5] += damping * yaw[1]
+    return target

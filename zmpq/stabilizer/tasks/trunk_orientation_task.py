@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
 from numpy.typing import NDArray
 
 from zmpq.stabilizer.model_state import ModelState
-from zmpq.stabilizer.tasks.rotation import rotation_error_in_world, yaw_rotation
+from zmpq.stabilizer.tasks.rotation import yaw_error
 from zmpq.stabilizer.tasks.task import Task
 from zmpq.walk_plan import WalkPlan
 
@@ -39,11 +40,26 @@ class TrunkOrientationTask(Task):
 
     def residual(self, state: ModelState, plan: WalkPlan, tick: int) -> tuple[NDArray, NDArray]:
         """``(J_omega, omega_dot* - J_omega_dot v)`` of the trunk frame."""
-        yaw = _mean_angle(plan.left_foot.yaw[tick], plan.right_foot.yaw[tick])
-        error = rotation_error_in_world(yaw_rotation(yaw), state.trunk_rotation)
-        target = self.stiffness * error - self.damping * state.trunk_velocity
-        return state.trunk_jacobian, target - state.trunk_drift
+        target = trunk_target(
+            (plan.left_foot.yaw[tick], plan.right_foot.yaw[tick]),
+            (state.trunk_rotation, state.trunk_velocity, state.trunk_drift),
+            (self.stiffness, self.damping),
+        )
+        return state.trunk_jacobian, target
 
 
-def _mean_angle(a: float, b: float) -> float:
-    return math.atan2(math.sin(a) + math.sin(b), math.cos(a) + math.cos(b))
+@njit(cache=True)
+def trunk_target(
+    yaws: tuple[float, float], trunk: tuple[NDArray, NDArray, NDArray], gains: tuple[float, float]
+) -> NDArray:
+    """The target of :class:`TrunkOrientationTask`, ``(3,)``, in one compiled call.
+
+    Args:
+        yaws: Planned yaws of the two soles, in rad (the target is their mean angle).
+        trunk: Trunk rotation ``(3, 3)``, angular velocity (rad/s) and
+            angular drift (rad/s^2).
+        gains: :math:`K_p` (1/s^2) and :math:`K_d` (1/s).
+    """
+    rotation, velocity, drift = trunk
+    yaw = math.atan2(math.sin(yaws[0]) + math.sin(yaws[1]), math.cos(yaws[0]) + math.cos(yaws[1]))
+    return gains[0] * yaw_error(yaw, rotation) - gains[1] * velocity - drift
