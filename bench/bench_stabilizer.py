@@ -153,6 +153,10 @@ def main() -> None:
         f"{default} tick by phase, median us: model update {update:.0f}, QP build {build:.0f} "
         f"(task rows {rows:.0f}), solve {solve:.0f} (backend {backend:.0f})"
     )
+    print(
+        f"{default} tick in the closed loop itself (plant steps in between), us: median "
+        f"{summary['tick_time_median_s'] * 1e6:.0f}, p99 {summary['tick_time_p99_s'] * 1e6:.0f}"
+    )
     wall_rtf = summary["real_time_factor"]
     cpu_rtf = simulated / cpu_seconds
     print(
