@@ -45,21 +45,12 @@ def sole_acceleration(
 
 @njit(cache=True)
 def eliminate(
-    dynamics: tuple[NDArray, NDArray, NDArray],
-    soles: tuple[NDArray, NDArray, NDArray, NDArray, NDArray],
-    stance: NDArray,
-    gains: tuple[float, float],
-    layout: tuple[NDArray, NDArray, NDArray],
+    system: tuple[NDArray, NDArray, NDArray], layout: tuple[NDArray, NDArray, NDArray]
 ) -> NDArray:
     r"""The augmented map :math:`[S \mid x_0]` that satisfies every equality.
 
     Args:
-        dynamics: Symmetric :math:`M` ``(nv, nv)``, :math:`h` ``(nv,)``, and
-            the stacked corner Jacobians ``(3 * corners, nv)``.
-        soles: Rotations, positions, Jacobians, drifts and velocities of both
-            soles (:class:`~zmpq.stabilizer.model_state.FrameStack`).
-        stance: Positions of the stance soles in those stacks.
-        gains: Stance-sole stiffness (1/s^2) and damping (1/s).
+        system: The equalities from :func:`equality_system`.
         layout: Velocity indices of the dependent accelerations ``(6 + 6 s,)``,
             of the free ones, and ``[S | x0]`` with its constant rows filled in.
 
@@ -67,7 +58,7 @@ def eliminate(
         numpy.linalg.LinAlgError: The dependent block is singular.
     """
     dependent, free, template = layout
-    square, base, legs = equality_system(dynamics, soles, stance, gains, dependent, free)
+    square, base, legs = system
     # the force columns of the right-hand side vanish below the base rows: solve for
     # the first six columns of E_D^-1 and for the sole rows, then combine
     inverse = np.linalg.solve(square, legs)
@@ -91,6 +82,16 @@ def equality_system(
     free: NDArray,
 ) -> tuple[NDArray, NDArray, NDArray]:
     r"""The equalities :math:`E_D \ddot q_D = e - E_F \ddot q_F - E_f f`, for :func:`eliminate`.
+
+    Args:
+        dynamics: Symmetric :math:`M` ``(nv, nv)``, :math:`h` ``(nv,)``, and
+            the stacked corner Jacobians ``(3 * corners, nv)``.
+        soles: Rotations, positions, Jacobians, drifts and velocities of both
+            soles (:class:`~zmpq.stabilizer.model_state.FrameStack`).
+        stance: Positions of the stance soles in those stacks.
+        gains: Stance-sole stiffness (1/s^2) and damping (1/s).
+        dependent: Velocity indices of the dependent accelerations ``(6 + 6 s,)``.
+        free: Velocity indices of the free ones.
 
     Returns:
         ``E_D`` (square); the base rows of :math:`[-E_F, -E_f, e]`; and
@@ -261,8 +262,9 @@ def assemble(
     """The whole QP of one tick, in one compiled call: the functions above in turn.
 
     Args:
-        dynamics: :math:`M`, :math:`h` and the stacked corner Jacobians (see :func:`eliminate`).
-        soles: Both soles' stacks (see :func:`eliminate`).
+        dynamics: :math:`M`, :math:`h` and the stacked corner Jacobians (see
+            :func:`equality_system`).
+        soles: Both soles' stacks (see :func:`equality_system`).
         tasks: Acceleration and force task rows (see :func:`project_cost`).
         joints: Leg joint positions, velocities, lower and upper limits (rad)
             and torque limits (N m), module order.
@@ -278,7 +280,8 @@ def assemble(
         as in :func:`constraints`.
     """
     stance, dependent, free, template = layout[0], layout[1], layout[2], layout[3]
-    full = eliminate(dynamics, soles, stance, (scalars[0], scalars[1]), (dependent, free, template))
+    system = equality_system(dynamics, soles, stance, (scalars[0], scalars[1]), dependent, free)
+    full = eliminate(system, (dependent, free, template))
     n_free = free.shape[0]
     hessian, linear = project_cost(full, tasks[0], tasks[1], n_free, scalars[4])
     torque, offset = torque_map(dynamics[0], dynamics[1], dynamics[2], full, n_free)

@@ -72,9 +72,6 @@ class ModelState:
             :data:`~zmpq.description.SIDES`, then the trunk.
         soles: The soles' part of ``frames`` (the per-side entries above
             are views of it).
-        corner_jacobians: Stacked linear Jacobians ``(12, nv)`` of the four
-            corners of each stance sole (world axes).
-        corner_positions: Corner positions ``(4, 3)`` of each stance sole, in m.
         contact_jacobian: The stance soles' corner Jacobians stacked in
             stance order ``(12 * len(stance), nv)``.
         contact_corners: Their corners stacked ``(4 * len(stance), 3)``, in m.
@@ -98,8 +95,9 @@ class ModelState:
         self._corner_offsets = np.array(
             [[sx * half_l, sy * half_w, 0.0] for sx, sy in CORNER_SIGNS]
         )  # [m] in the sole frame
-        indices = tuple(int(i) for i in biped.joint_v_indices)
-        self.leg_velocity_indices = (indices[:6], indices[6:])
+        joints = tuple(zip(biped.description.joints, biped.joint_v_indices, strict=True))
+        left, right = (tuple(int(i) for joint, i in joints if joint.side == s) for s in SIDES)
+        self.leg_velocity_indices = (left, right)
         self.joint_q_index = compact_index(list(biped.joint_q_indices))
         self.joint_v_index = compact_index(list(biped.joint_v_indices))
         self._zero = np.zeros(self.nv)
@@ -126,8 +124,6 @@ class ModelState:
         self.com_jacobian = np.zeros((3, self.nv))
         self.com_velocity = np.zeros(3)
         self.com_drift = np.zeros(3)
-        self.corner_jacobians: dict[str, NDArray] = {}
-        self.corner_positions: dict[str, NDArray] = {}
         self.update(biped.reference_configuration(), np.zeros(self.nv), ("left", "right"))
 
     def _support_columns(self, frame_id: int) -> NDArray:
@@ -170,10 +166,22 @@ class ModelState:
             (frames.jacobians, frames.velocities, self.com_jacobian, self.com_velocity),
             self.com_drift,
         )
-        for i, side in enumerate(stance):
-            forces, corners = FORCES_PER_SOLE * i, CORNERS_PER_SOLE * i
-            self.corner_jacobians[side] = self.contact_jacobian[forces : forces + FORCES_PER_SOLE]
-            self.corner_positions[side] = self.contact_corners[corners : corners + CORNERS_PER_SOLE]
+
+    @property
+    def corner_jacobians(self) -> dict[str, NDArray]:
+        """Corner Jacobians ``(12, nv)`` per stance sole (rows of :attr:`contact_jacobian`)."""
+        return {
+            side: self.contact_jacobian[FORCES_PER_SOLE * i : FORCES_PER_SOLE * (i + 1)]
+            for i, side in enumerate(self.stance)
+        }
+
+    @property
+    def corner_positions(self) -> dict[str, NDArray]:
+        """Corner positions ``(4, 3)`` per stance sole, in m (rows of :attr:`contact_corners`)."""
+        return {
+            side: self.contact_corners[CORNERS_PER_SOLE * i : CORNERS_PER_SOLE * (i + 1)]
+            for i, side in enumerate(self.stance)
+        }
 
 
 @dataclass(frozen=True)
